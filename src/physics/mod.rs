@@ -7,4 +7,5 @@ pub mod exact_riemann;
 pub mod hugoniot;
 pub mod kernel;
 pub mod material;
+pub mod mixture;
 pub mod riemann;
