@@ -1,6 +1,9 @@
 # The default pipeline: a small 3D suspension scene (gold spheres in water, 10 368
-# particles), about 20 s on 2 cores. Units are SI. Geometry, relax and impact run; the
-# average and analysis stages are not built yet (README, "Status").
+# particles) through all five stages, about 40 s on 2 cores. Units are SI. It is a
+# smoke test of the whole chain, not the paper's physics: with 4 D of water the waves
+# reflected from the left wall reach the suspension about 0.5 ns after the shock does,
+# and the analysis flags every result measured later (experiments/paper.yaml is the
+# paper's scene).
 geometry:
   dims: 3
   diameter: 1.0e-6            # D
@@ -16,10 +19,10 @@ relax:
   p0: 0.0
 impact:
   v0: 2000.0
-  # The wall shock (4160 m/s) enters the suspension at 0.96 ns and meets the right wall
-  # (moving with the material) at 1.95 ns; stop before the reflection.
+  # The wall shock (4160 m/s in the wall frame, 6160 m/s relative to the water moving at
+  # -v0) reaches the suspension at 0.65 ns; the transmitted shock runs at 1346 m/s.
   t_end: 1.6e-9
-  snapshots: [0.4e-9, 0.8e-9, 1.2e-9, 1.6e-9]
+  snapshots: [0.2e-9, 0.4e-9, 0.6e-9, 0.8e-9, 1.0e-9, 1.2e-9, 1.4e-9, 1.6e-9]
   cfl: 0.3
   scheme:
     order: first

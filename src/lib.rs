@@ -16,7 +16,10 @@
 pub mod cli;
 pub mod config;
 pub mod engine;
+pub mod figures;
 pub mod io;
 pub mod physics;
+pub mod report;
 pub mod sph;
 pub mod stages;
+pub mod study;

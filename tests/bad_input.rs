@@ -1,8 +1,9 @@
-//! A corpus of bad pipeline files (tests/bad_inputs/, one fault each, the expected
+//! A corpus of bad pipeline and experiment files (tests/bad_inputs/, one fault each, the expected
 //! message in the first line): each is refused with an error that names the file, a
 //! line, and what is wrong; none panics. The default pipeline.yaml is accepted.
 
 use mesoshock::config;
+use mesoshock::config::experiment;
 use std::path::Path;
 
 #[test]
@@ -23,9 +24,15 @@ fn every_bad_input_is_refused_with_file_line_and_reason() {
             .and_then(|l| l.strip_prefix("# expect: "))
             .unwrap_or_else(|| panic!("{}: first line must be '# expect: ...'", path.display()))
             .to_string();
-        let result = std::panic::catch_unwind(|| config::load(&path));
+        let result = std::panic::catch_unwind(|| {
+            if experiment::is_experiment(&text) {
+                experiment::load_experiment(&path).map(|_| ())
+            } else {
+                config::load(&path).map(|_| ())
+            }
+        });
         let err = match result {
-            Ok(Ok(_)) => panic!("{} was accepted", path.display()),
+            Ok(Ok(())) => panic!("{} was accepted", path.display()),
             Ok(Err(e)) => e,
             Err(_) => panic!("{} panicked", path.display()),
         };

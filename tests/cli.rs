@@ -51,7 +51,10 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
         .iter()
         .map(|r| r["stage"].clone())
         .collect();
-    assert_eq!(stages, ["geometry", "relax", "impact"]);
+    assert_eq!(
+        stages,
+        ["geometry", "relax", "impact", "average", "analysis"]
+    );
     assert!(
         rows.as_array()
             .unwrap()
@@ -69,8 +72,40 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
     let (code, out, _) = mesoshock(dir.path(), &["status", "faster.yaml", "--json"]);
     assert_eq!(code, 0);
     let rows: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(rows[1]["state"], "cached");
+    let states = |rows: &serde_json::Value| -> Vec<String> {
+        (0..5)
+            .map(|k| rows[k]["state"].as_str().unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(
+        states(&rows),
+        ["cached", "cached", "missing", "missing", "missing"]
+    );
     assert_eq!(rows[2]["changed"][0], "v0: 2000.0 -> 2500.0", "{rows}");
+    // A new analysis threshold: only analysis is missing, and only analysis runs.
+    let threshold = text.replace("[0.1, 0.05, 0.02]", "[0.1, 0.05, 0.03]");
+    assert_ne!(threshold, text);
+    std::fs::write(dir.path().join("threshold.yaml"), threshold).unwrap();
+    let (_, out, _) = mesoshock(dir.path(), &["status", "threshold.yaml", "--json"]);
+    let rows: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(
+        states(&rows),
+        ["cached", "cached", "cached", "cached", "missing"]
+    );
+    let (code, _, err) = mesoshock(dir.path(), &["run", "threshold.yaml"]);
+    assert_eq!(code, 0, "{err}");
+    let computed: Vec<&str> = err.lines().filter(|l| l.contains(": computing")).collect();
+    assert_eq!(computed.len(), 1, "{err}");
+    assert!(computed[0].starts_with("analysis: computing"), "{err}");
+    let count = |stage: &str| {
+        std::fs::read_dir(dir.path().join("artifacts").join(stage))
+            .unwrap()
+            .count()
+    };
+    assert_eq!(
+        (count("impact"), count("average"), count("analysis")),
+        (1, 1, 2)
+    );
     // show: the manifest and the scalar results of the file.
     let (code, out, err) = mesoshock(dir.path(), &["show", "geometry", "--json"]);
     assert_eq!(code, 0, "{err}");
@@ -99,7 +134,11 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
     };
     assert_eq!(geometries(), 2);
     assert_eq!(
-        mesoshock(dir.path(), &["gc", "pipeline.yaml", "other.yaml"]).0,
+        mesoshock(
+            dir.path(),
+            &["gc", "pipeline.yaml", "other.yaml", "threshold.yaml"]
+        )
+        .0,
         0
     );
     assert_eq!(geometries(), 2);
@@ -147,18 +186,22 @@ fn bad_input_exits_2_and_leaves_the_cache_unchanged() {
 /// A small pipeline for the kill test: 4320 particles, checkpoints every 0.05 ns.
 fn small_pipeline(dir: &Path) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("pipeline.yaml"))
-        .unwrap()
-        .replace("fluid_length: 4.0e-6", "fluid_length: 2.0e-6")
-        .replace("suspension_length: 8.0e-6", "suspension_length: 3.0e-6")
-        .replace(
+    let mut text = std::fs::read_to_string(root.join("pipeline.yaml")).unwrap();
+    for (from, to) in [
+        ("fluid_length: 4.0e-6", "fluid_length: 2.0e-6"),
+        ("suspension_length: 8.0e-6", "suspension_length: 3.0e-6"),
+        (
             "t_end: 1.6e-9",
             "t_end: 0.8e-9\n  checkpoint_interval: 0.05e-9",
-        )
-        .replace(
-            "snapshots: [0.4e-9, 0.8e-9, 1.2e-9, 1.6e-9]",
+        ),
+        (
+            "snapshots: [0.2e-9, 0.4e-9, 0.6e-9, 0.8e-9, 1.0e-9, 1.2e-9, 1.4e-9, 1.6e-9]",
             "snapshots: [0.4e-9]",
-        );
+        ),
+    ] {
+        assert!(text.contains(from), "pipeline.yaml no longer has '{from}'");
+        text = text.replace(from, to);
+    }
     std::fs::write(dir.join("pipeline.yaml"), text).unwrap();
 }
 

@@ -1,6 +1,8 @@
 //! The command line (clap): turns arguments into options for the library and errors
-//! into exit codes: 0 done, 1 a stage failed, 2 bad input. Built so far: `run`,
-//! `status`, `show` and `gc`; `study` and `figures` are not yet (README, "Status").
+//! into exit codes: 0 done, 1 a stage failed, 2 bad input: `run`, `status`, `show`,
+//! `gc`, and (in [`study`]) `study` and `figures`.
+
+mod study;
 
 use crate::config;
 use crate::engine::key::Key;
@@ -43,6 +45,30 @@ pub enum Command {
         #[arg(long)]
         dry_run: bool,
     },
+    /// Run every run of an experiment's sweep, sharing cached stages; write its summary
+    /// (CSV and NetCDF) and plots under <artifacts>/studies/<name>/.
+    Study {
+        /// The experiment file (experiments/*.yaml).
+        experiment: PathBuf,
+        /// The cache folder.
+        #[arg(long, default_value = "artifacts")]
+        artifacts: PathBuf,
+        /// Threads (default: all cores). Never changes a result.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// List the runs and their analysis keys, run nothing.
+        #[arg(long)]
+        dry_run: bool,
+    },
+    /// Redraw the figures of a pipeline or experiment from the cache, computing nothing.
+    Figures {
+        /// A pipeline or experiment file.
+        #[arg(default_value = "pipeline.yaml")]
+        file: PathBuf,
+        /// The cache folder.
+        #[arg(long, default_value = "artifacts")]
+        artifacts: PathBuf,
+    },
     /// An artifact's manifest and scalar results, by stage name or key.
     Show {
         /// A stage of the pipeline, or a key.
@@ -57,9 +83,9 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Remove artifacts that none of the given pipeline files refers to.
+    /// Remove artifacts that none of the given pipeline or experiment files refers to.
     Gc {
-        /// Pipeline files whose artifacts stay.
+        /// Pipeline or experiment files whose artifacts stay.
         #[arg(default_value = "pipeline.yaml")]
         pipelines: Vec<PathBuf>,
         /// The cache folder.
@@ -107,6 +133,23 @@ fn load_pipeline(path: &std::path::Path) -> Result<(Pipeline, Vec<Key>), Failure
     Ok((p, keys))
 }
 
+/// Size rayon's global pool to `threads` (default: every core) and return it. The
+/// command itself stays on the main thread: HDF5 keeps its error-printing switch per
+/// thread and netCDF turns it off only on the thread that first opens a file, so all
+/// file work happens on one thread and only the solver's loops fan out.
+fn pool(threads: Option<usize>) -> Result<usize, Failure> {
+    let threads = threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build_global()
+        .map_err(|e| bad(format!("--threads {threads}: {e}")))?;
+    Ok(threads)
+}
+
 fn open_store(dir: &std::path::Path) -> Result<Store, Failure> {
     Store::open(dir).map_err(|e| bad(format!("{}: cannot use as the cache: {e}", dir.display())))
 }
@@ -130,22 +173,15 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
                 return Ok(());
             }
             let store = open_store(&artifacts)?;
-            let threads = threads.unwrap_or_else(|| {
-                std::thread::available_parallelism()
-                    .map(|n| n.get())
-                    .unwrap_or(1)
-            });
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .map_err(|e| bad(format!("--threads {threads}: {e}")))?;
+            let threads = pool(threads)?;
+            let analysis_requested = until.is_none() || until.as_deref() == Some("analysis");
             let options = RunOptions {
                 force,
                 until,
                 threads,
             };
-            let reports = pool
-                .install(|| p.run(&store, &options, |line| eprintln!("{line}")))
+            let reports = p
+                .run(&store, &options, |line| eprintln!("{line}"))
                 .map_err(|e| Failure {
                     code: if e.stage.is_empty() { 2 } else { 1 },
                     message: e.to_string(),
@@ -160,8 +196,20 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             if computed == 0 {
                 println!("nothing to compute: every stage came from the cache");
             }
+            if analysis_requested {
+                let cfg = config::load(&pipeline).map_err(|e| bad(e.to_string()))?;
+                study::draw_pipeline(&cfg, &store)
+                    .map_err(|message| Failure { code: 1, message })?;
+            }
             Ok(())
         }
+        Command::Study {
+            experiment,
+            artifacts,
+            threads,
+            dry_run,
+        } => study::run_study(&experiment, &artifacts, threads, dry_run),
+        Command::Figures { file, artifacts } => study::figures(&file, &artifacts),
         Command::Show {
             what,
             pipeline,
@@ -298,8 +346,23 @@ fn show(
 fn gc(pipelines: &[PathBuf], artifacts: &std::path::Path, dry_run: bool) -> Result<(), Failure> {
     let mut keep = std::collections::HashSet::new();
     for p in pipelines {
-        for k in load_pipeline(p)?.1 {
-            keep.insert(k.0);
+        let text = std::fs::read_to_string(p)
+            .map_err(|e| bad(format!("{}: cannot read: {e}", p.display())))?;
+        let configs = if crate::config::experiment::is_experiment(&text) {
+            crate::config::experiment::load_experiment(p)
+                .map_err(|e| bad(e.to_string()))?
+                .runs
+                .into_iter()
+                .map(|r| r.config)
+                .collect()
+        } else {
+            vec![config::load(p).map_err(|e| bad(e.to_string()))?]
+        };
+        for c in &configs {
+            let pipeline = registry::pipeline(c).map_err(bad)?;
+            for k in pipeline.keys().map_err(|e| bad(e.to_string()))? {
+                keep.insert(k.0);
+            }
         }
     }
     let store = open_store(artifacts)?;

@@ -4,6 +4,7 @@
 //! the same plus the physical reason for what they cannot (phi beyond random packing,
 //! CFL above 1, a negative length, an unknown material).
 
+pub mod experiment;
 mod locate;
 mod params;
 mod validate;

@@ -211,12 +211,16 @@ pub struct AnalysisParams {
     /// Relaxation thresholds, fractions of v0.
     #[serde(default = "thresholds")]
     pub thresholds: Vec<f64>,
+    /// How far from a front, contact or wall a plateau is sampled, in D.
+    #[serde(default = "half")]
+    pub margin: f64,
 }
 
 impl Default for AnalysisParams {
     fn default() -> Self {
         Self {
             thresholds: thresholds(),
+            margin: half(),
         }
     }
 }
@@ -244,6 +248,9 @@ fn yes() -> bool {
 }
 fn cfl() -> f64 {
     0.3
+}
+fn half() -> f64 {
+    0.5
 }
 fn quarter() -> f64 {
     0.25

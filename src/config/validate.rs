@@ -152,17 +152,30 @@ pub fn check(c: &PipelineConfig) -> Result<(), Problem> {
             ),
         );
     }
+    // Times relative to the contact are shifted by the moment the wall shock reaches
+    // the suspension: L_f / Us with Us = c + s v0 of the fluid's Hugoniot.
+    let shift = if i.snapshots_from_contact {
+        fluid_hugoniot(c).map(|(c0, s)| c.geometry.fluid_length / (c0 + s * i.v0))
+    } else {
+        Some(0.0)
+    };
     for (k, &t) in i.snapshots.iter().enumerate() {
-        let lo = if i.snapshots_from_contact {
-            f64::NEG_INFINITY
-        } else {
-            0.0
-        };
-        if !(t.is_finite() && t >= lo && t <= i.t_end) {
+        let Some(shift) = shift else { break };
+        let at = t + shift;
+        if !(at.is_finite() && at >= 0.0 && at <= i.t_end) {
+            let relative = if i.snapshots_from_contact {
+                format!(
+                    " (the shock reaches the suspension at {} s, so it falls at {} s)",
+                    num(shift),
+                    num(at)
+                )
+            } else {
+                String::new()
+            };
             return fail(
                 &format!("impact.snapshots[{k}]"),
                 format!(
-                    "snapshot time {} s is outside [0, t_end = {} s]",
+                    "snapshot time {} s is outside [0, t_end = {} s]{relative}",
                     num(t),
                     num(i.t_end)
                 ),
@@ -181,6 +194,11 @@ pub fn check(c: &PipelineConfig) -> Result<(), Problem> {
         c.average.bin_width,
         "the bin width (diameters)",
     )?;
+    positive(
+        "analysis.margin",
+        c.analysis.margin,
+        "the plateau margin (diameters)",
+    )?;
     for (k, &t) in c.analysis.thresholds.iter().enumerate() {
         if !(t > 0.0 && t < 1.0) {
             return fail(
@@ -190,4 +208,19 @@ pub fn check(c: &PipelineConfig) -> Result<(), Problem> {
         }
     }
     Ok(())
+}
+
+/// Hugoniot intercept and slope (c, s) of the configuration's fluid, if it is a
+/// Mie-Grueneisen preset or defined in the file.
+fn fluid_hugoniot(c: &PipelineConfig) -> Option<(f64, f64)> {
+    let name = &c.geometry.fluid;
+    match Material::preset(name).map(|m| m.eos) {
+        Some(crate::physics::eos::Eos::MieGruneisen(mg)) => Some((mg.c0, mg.s)),
+        Some(_) => None,
+        None => c
+            .materials
+            .iter()
+            .find(|m| &m.name == name)
+            .map(|m| (m.c, m.s)),
+    }
 }

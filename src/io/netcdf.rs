@@ -290,6 +290,72 @@ pub fn read_state<const D: usize>(path: &Path) -> Result<State<D>, String> {
     Ok(State { particles, t, step })
 }
 
+/// The number of snapshots in a file written by [`write_snapshots`], and their times.
+pub fn snapshot_times(path: &Path) -> Result<Vec<f64>, String> {
+    read_table(path, &schema::SNAPSHOT_TIME)
+}
+
+/// Snapshot `k` of a file written by [`write_snapshots`], as a state (step 0: the
+/// snapshot file keeps times, not step numbers).
+pub fn read_snapshot<const D: usize>(path: &Path, k: usize) -> Result<State<D>, String> {
+    let f = netcdf::open(path).map_err(|e| nc(path, "open", e))?;
+    let len = |name: &str| {
+        f.dimension(name)
+            .map(|d| d.len())
+            .ok_or_else(|| format!("{}: no dimension '{name}'", path.display()))
+    };
+    let (dim, count) = (len("dim")?, len("snapshot")?);
+    if dim != D {
+        return Err(format!("{}: a {dim}D file, expected {D}D", path.display()));
+    }
+    if k >= count {
+        return Err(format!(
+            "{}: snapshot {k} asked, the file has {count}",
+            path.display()
+        ));
+    }
+    let var = |name: &str| {
+        f.variable(name)
+            .ok_or_else(|| format!("{}: no variable '{name}'", path.display()))
+    };
+    let at = |spec: &VarSpec| -> Result<Vec<f64>, String> {
+        let v = var(spec.name)?;
+        if v.dimensions().len() == 3 {
+            v.get_values::<f64, _>((k, .., ..))
+        } else {
+            v.get_values::<f64, _>((k, ..))
+        }
+        .map_err(|e| nc(path, spec.name, e))
+    };
+    let whole = |spec: &VarSpec| -> Result<Vec<f64>, String> {
+        var(spec.name)?
+            .get_values::<f64, _>(..)
+            .map_err(|e| nc(path, spec.name, e))
+    };
+    let vectors = |flat: Vec<f64>| -> Vec<Vector<D>> {
+        flat.chunks_exact(D)
+            .map(Vector::<D>::from_column_slice)
+            .collect()
+    };
+    let material = var(schema::MATERIAL.name)?
+        .get_values::<u8, _>(..)
+        .map_err(|e| nc(path, "material", e))?;
+    let particles = Particles {
+        x: vectors(at(&schema::POSITION)?),
+        v: vectors(at(&schema::VELOCITY)?),
+        m: whole(&schema::MASS)?,
+        rho: at(&schema::DENSITY)?,
+        e_tot: at(&schema::TOTAL_ENERGY)?,
+        material,
+    };
+    let t = whole(&schema::SNAPSHOT_TIME)?[k];
+    Ok(State {
+        particles,
+        t,
+        step: 0,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

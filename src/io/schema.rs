@@ -78,3 +78,70 @@ pub const SNAPSHOT_TIME: VarSpec = VarSpec {
     units: "s",
     long_name: "simulated time of each snapshot",
 };
+
+/// Centre of each averaging bin along x.
+pub const BIN_CENTRE: VarSpec = VarSpec {
+    name: "x",
+    units: "m",
+    long_name: "centre of the averaging bin along x",
+};
+
+/// The section-averaged profiles, on (snapshot, x), in the order
+/// [`crate::stages::average`] computes them. NaN where a bin holds none of the phase.
+pub const PROFILE_VARS: [VarSpec; 11] = [
+    VarSpec {
+        name: "pressure_fluid",
+        units: "Pa",
+        long_name: "volume-weighted pressure of the fluid phase",
+    },
+    VarSpec {
+        name: "pressure_metal",
+        units: "Pa",
+        long_name: "volume-weighted pressure of the metal phase",
+    },
+    VarSpec {
+        name: "pressure_mixture",
+        units: "Pa",
+        long_name: "volume-weighted pressure of the mixture",
+    },
+    VarSpec {
+        name: "density_fluid",
+        units: "kg m-3",
+        long_name: "density of the fluid phase (its mass over its volume)",
+    },
+    VarSpec {
+        name: "density_metal",
+        units: "kg m-3",
+        long_name: "density of the metal phase (its mass over its volume)",
+    },
+    VarSpec {
+        name: "density_mixture",
+        units: "kg m-3",
+        long_name: "density of the mixture (mass over volume)",
+    },
+    VarSpec {
+        name: "velocity_x_fluid",
+        units: "m s-1",
+        long_name: "mass-weighted x velocity of the fluid phase (u_f)",
+    },
+    VarSpec {
+        name: "velocity_x_metal",
+        units: "m s-1",
+        long_name: "mass-weighted x velocity of the metal phase (u_M)",
+    },
+    VarSpec {
+        name: "velocity_x_mixture",
+        units: "m s-1",
+        long_name: "mass-weighted x velocity of the mixture",
+    },
+    VarSpec {
+        name: "volume_fraction_fluid",
+        units: "1",
+        long_name: "volume fraction of the fluid phase",
+    },
+    VarSpec {
+        name: "volume_fraction_metal",
+        units: "1",
+        long_name: "volume fraction of the metal phase",
+    },
+];

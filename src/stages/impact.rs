@@ -1,5 +1,7 @@
 //! Impact: every particle and the right wall get -v0 along x at t = 0; the run goes to
-//! t_end with snapshots at the requested times (each landed on exactly) and records,
+//! t_end with snapshots at the requested times (each landed on exactly; optionally
+//! counted from the moment the wall shock reaches the suspension, computed from the
+//! fluid's Hugoniot) and records,
 //! every step, the wall forces and work and the conserved totals. It writes checkpoints
 //! into its unfinished folder at an interval of simulated time, keeping the previous
 //! one until the next is complete; a rerun resumes from the newest checkpoint whose
@@ -12,6 +14,7 @@ use crate::engine::stage::{Stage, StageContext};
 use crate::engine::store::hash_file;
 use crate::io::netcdf::{Table, read_state, read_table, write_snapshots, write_state_with};
 use crate::io::schema;
+use crate::physics::mixture::contact_time;
 use crate::sph::Vector;
 use crate::sph::particles::State;
 use crate::sph::scheme::{ContactConfig, ContactSph, Limiter, Order};
@@ -202,13 +205,12 @@ impl ImpactStage {
 
     fn run_dim<const D: usize>(&self, ctx: &StageContext) -> Result<(), String> {
         let p = &self.params;
-        if p.snapshots_from_contact {
-            return Err(
-                "snapshot times relative to the contact need the analysis stage (not built yet)"
-                    .into(),
-            );
-        }
         let materials = scene::materials(&self.config)?;
+        let shift = if p.snapshots_from_contact {
+            contact_time(&materials.0[0], p.v0, self.config.geometry.fluid_length)?
+        } else {
+            0.0
+        };
         let names = [materials.0[0].name.as_str(), materials.0[1].name.as_str()];
         let work = ctx.work_dir;
         let (mut state, history) = match newest_checkpoint::<D>(work) {
@@ -237,7 +239,7 @@ impl ImpactStage {
                 ..TimeStepRule::default()
             },
         )?;
-        let mut targets: Vec<f64> = p.snapshots.clone();
+        let mut targets: Vec<f64> = p.snapshots.iter().map(|t| t + shift).collect();
         targets.push(p.t_end);
         targets.sort_by(f64::total_cmp);
         targets.dedup();

@@ -2,11 +2,15 @@
 //! NetCDF file, through [`crate::engine::stage::Stage`]. [`registry`] builds the
 //! pipeline a configuration describes.
 
+pub mod analysis;
+pub mod average;
 pub mod geometry;
 pub mod impact;
+pub mod inclusions;
 pub mod registry;
 pub mod relax;
 pub mod scene;
+pub mod waves;
 
 /// The global attributes every stage output carries: program, stage, key, parameters
 /// (YAML), followed by the stage's own `extra` ones.

@@ -1,6 +1,7 @@
-//! The pipeline a configuration describes, as far as its stages exist: geometry, relax
-//! and impact for now (average and analysis are the paper experiment's issue).
+//! The pipeline a configuration describes: geometry, relax, impact, average, analysis.
 
+use super::analysis::AnalysisStage;
+use super::average::AverageStage;
 use super::geometry::GeometryStage;
 use super::impact::ImpactStage;
 use super::relax::RelaxStage;
@@ -18,6 +19,14 @@ pub fn pipeline(config: &PipelineConfig) -> Result<Pipeline, String> {
             }),
             Box::new(ImpactStage {
                 params: config.impact.clone(),
+                config: config.clone(),
+            }),
+            Box::new(AverageStage {
+                params: config.average.clone(),
+                config: config.clone(),
+            }),
+            Box::new(AnalysisStage {
+                params: config.analysis.clone(),
                 config: config.clone(),
             }),
         ],

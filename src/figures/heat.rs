@@ -1,0 +1,315 @@
+//! Heat maps: vertically stacked panels, each with its own colour bar.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::{
+    FONT, Figure, PANEL_HEIGHT, TITLE_HEIGHT, Ticks, WIDTH, Y_LABEL_AREA, finite_range, text,
+    titled, widen,
+};
+
+/// One heat map over a grid of cell centres.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Map {
+    /// Caption above this map.
+    pub title: String,
+    /// The `nx` cell centres along x, monotonic and finite.
+    pub x: Vec<f64>,
+    /// The `ny` cell centres along y, monotonic and finite.
+    pub y: Vec<f64>,
+    /// Cell values, row-major: `values[iy * nx + ix]`; NaN cells are painted grey.
+    pub values: Vec<f64>,
+    /// Colour bar description (quantity and unit).
+    pub colour_label: String,
+}
+
+/// Writes `stem.png` and `stem.svg`: `maps` stacked top to bottom, all with the axis
+/// descriptions `x_label` and `y_label`, each with a viridis colour bar spanning the
+/// finite min..max of its own values.
+///
+/// Grids finer than the picture are shown block-averaged (ignoring NaN), which keeps the
+/// SVG small. Errors: no maps, an empty axis, a non-finite centre, `values` not of length
+/// `nx * ny`, or a file that cannot be written; the message names the file.
+pub fn maps(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    maps: &[Map],
+) -> Result<(), String> {
+    let fail = |msg: String| format!("{}.png/.svg: {msg}", stem.display());
+    if maps.is_empty() {
+        return Err(fail("no maps to draw".into()));
+    }
+    for (i, m) in maps.iter().enumerate() {
+        let (nx, ny) = (m.x.len(), m.y.len());
+        let problem = if nx == 0 || ny == 0 {
+            Some(format!("{nx} x centres and {ny} y centres"))
+        } else if m.x.iter().chain(&m.y).any(|c| !c.is_finite()) {
+            Some("a cell centre is not finite".into())
+        } else if m.values.len() != nx * ny {
+            Some(format!("{} values for {nx} x {ny} cells", m.values.len()))
+        } else {
+            None
+        };
+        if let Some(p) = problem {
+            return Err(fail(format!("map {i} ({}): {p}", m.title)));
+        }
+    }
+    let figure = MapFigure {
+        title,
+        x_label,
+        y_label,
+        maps,
+    };
+    super::write_both(stem, &figure)
+}
+
+/// Most cells drawn along x and along y; finer grids are block-averaged.
+const MAX_CELLS: (usize, usize) = (500, 250);
+/// Width of the colour bar strip at the right of each map, labels included.
+const BAR_WIDTH: u32 = 135;
+/// Height of each map's caption strip.
+const CAPTION_HEIGHT: u32 = 26;
+/// Colour of NaN cells.
+const NAN_GREY: RGBColor = RGBColor(170, 170, 170);
+/// Matplotlib's viridis at 0, 0.1, ..., 1; interpolated linearly in between.
+const VIRIDIS: [(u8, u8, u8); 11] = [
+    (0x44, 0x01, 0x54),
+    (0x48, 0x24, 0x75),
+    (0x41, 0x44, 0x87),
+    (0x35, 0x5f, 0x8d),
+    (0x2a, 0x78, 0x8e),
+    (0x21, 0x91, 0x8c),
+    (0x22, 0xa8, 0x84),
+    (0x44, 0xbf, 0x70),
+    (0x7a, 0xd1, 0x51),
+    (0xbd, 0xdf, 0x26),
+    (0xfd, 0xe7, 0x25),
+];
+/// Number of distinct colours a map is quantised to (neighbouring equal cells merge).
+const LEVELS: usize = 256;
+
+/// Viridis colour at `t` in 0..=1 (clamped).
+fn viridis(t: f64) -> RGBColor {
+    let s = t.clamp(0.0, 1.0) * (VIRIDIS.len() - 1) as f64;
+    let i = (s.floor() as usize).min(VIRIDIS.len() - 2);
+    let f = s - i as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
+    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Everything [`maps`] draws.
+struct MapFigure<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    maps: &'a [Map],
+}
+
+impl Figure for MapFigure<'_> {
+    fn size(&self) -> (u32, u32) {
+        (WIDTH, TITLE_HEIGHT + PANEL_HEIGHT * self.maps.len() as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let area = titled(root, self.title)?;
+        let parts = area.split_evenly((self.maps.len(), 1));
+        for (map, part) in self.maps.iter().zip(&parts) {
+            self.draw_map(part, map)?;
+        }
+        root.present().map_err(text)
+    }
+}
+
+impl MapFigure<'_> {
+    /// Draws one map with its caption and colour bar onto `area`.
+    fn draw_map<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        map: &Map,
+    ) -> Result<(), String> {
+        let grid = Grid::new(map);
+        let range = finite_range(map.values.iter().copied());
+        let (lo, hi) = range.unwrap_or((0.0, 1.0));
+        let (lo, hi) = widen(lo, hi);
+        let level = |v: f64| {
+            let t = (v - lo) / (hi - lo);
+            v.is_finite().then(|| {
+                (t * (LEVELS - 1) as f64)
+                    .round()
+                    .clamp(0.0, (LEVELS - 1) as f64) as usize
+            })
+        };
+        let colours: Vec<RGBColor> = (0..LEVELS)
+            .map(|i| viridis(i as f64 / (LEVELS - 1) as f64))
+            .collect();
+        let colour = |l: Option<usize>| l.map_or(NAN_GREY, |l| colours[l]);
+
+        let (caption, body) = area.split_vertically(CAPTION_HEIGHT);
+        let (main, bar) = body.split_horizontally(WIDTH - BAR_WIDTH);
+        let title = match range {
+            Some(_) => map.title.clone(),
+            None => format!("{} (no data)", map.title),
+        };
+        // Centred over the plot area (left margin and label area to right margin).
+        let centre = (10 + Y_LABEL_AREA + WIDTH - BAR_WIDTH - 20) as i32 / 2;
+        caption
+            .draw_text(
+                &title,
+                &(FONT, 19)
+                    .into_font()
+                    .color(&BLACK)
+                    .pos(Pos::new(HPos::Center, VPos::Center)),
+                (centre, CAPTION_HEIGHT as i32 / 2),
+            )
+            .map_err(text)?;
+
+        let span = |e: &[f64]| {
+            let (a, b) = finite_range(e.iter().copied()).unwrap_or((0.0, 1.0));
+            let (a, b) = widen(a, b);
+            a..b
+        };
+        let (x_range, y_range) = (span(&grid.x_edges), span(&grid.y_edges));
+        let (x_ticks, y_ticks) = (Ticks::new(&x_range, false), Ticks::new(&y_range, false));
+        let x_tick = |v: &f64| x_ticks.label(*v);
+        let y_tick = |v: &f64| y_ticks.label(*v);
+        let mut chart = ChartBuilder::on(&main)
+            .margin_left(10)
+            .margin_right(20)
+            .margin_top(4)
+            .margin_bottom(6)
+            .x_label_area_size(58)
+            .y_label_area_size(Y_LABEL_AREA)
+            .build_cartesian_2d(x_range, y_range)
+            .map_err(text)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_label_formatter(&x_tick)
+            .y_label_formatter(&y_tick)
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 18))
+            .x_desc(self.x_label)
+            .y_desc(self.y_label)
+            .draw()
+            .map_err(text)?;
+        // One rectangle per run of equal colour along a row keeps the SVG small.
+        let mut cells = vec![];
+        for iy in 0..grid.ny {
+            let row = &grid.values[iy * grid.nx..(iy + 1) * grid.nx];
+            let mut start = 0;
+            for ix in 1..=grid.nx {
+                if ix == grid.nx || level(row[ix]) != level(row[start]) {
+                    let corners = [
+                        (grid.x_edges[start], grid.y_edges[iy]),
+                        (grid.x_edges[ix], grid.y_edges[iy + 1]),
+                    ];
+                    cells.push(Rectangle::new(corners, colour(level(row[start])).filled()));
+                    start = ix;
+                }
+            }
+        }
+        chart.draw_series(cells).map_err(text)?;
+
+        let bar_ticks = Ticks::new(&(lo..hi), false);
+        let bar_tick = |v: &f64| bar_ticks.label(*v);
+        let mut bar_chart = ChartBuilder::on(&bar)
+            .margin_left(6)
+            .margin_right(10)
+            .margin_top(4)
+            .margin_bottom(6)
+            .x_label_area_size(58)
+            .set_label_area_size(LabelAreaPosition::Right, 75)
+            .build_cartesian_2d(0.0..1.0, lo..hi)
+            .map_err(text)?;
+        bar_chart
+            .configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_label_formatter(&bar_tick)
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 18))
+            .y_desc(&map.colour_label)
+            .draw()
+            .map_err(text)?;
+        let step = (hi - lo) / LEVELS as f64;
+        bar_chart
+            .draw_series(colours.iter().enumerate().map(|(i, c)| {
+                let y0 = lo + step * i as f64;
+                Rectangle::new([(0.0, y0), (1.0, y0 + step)], c.filled())
+            }))
+            .map_err(text)?;
+        Ok(())
+    }
+}
+
+/// A map's grid as drawn: cell edges and values, block-averaged down to [`MAX_CELLS`].
+struct Grid {
+    nx: usize,
+    ny: usize,
+    /// `nx + 1` cell edges along x.
+    x_edges: Vec<f64>,
+    /// `ny + 1` cell edges along y.
+    y_edges: Vec<f64>,
+    /// Row-major `ny * nx` values; NaN where a block has no finite value.
+    values: Vec<f64>,
+}
+
+impl Grid {
+    fn new(map: &Map) -> Grid {
+        let (nx0, ny0) = (map.x.len(), map.y.len());
+        let (fx, fy) = (nx0.div_ceil(MAX_CELLS.0), ny0.div_ceil(MAX_CELLS.1));
+        let (nx, ny) = (nx0.div_ceil(fx), ny0.div_ceil(fy));
+        let coarse = |edges: Vec<f64>, f: usize, n: usize| -> Vec<f64> {
+            (0..=n)
+                .map(|i| edges[(i * f).min(edges.len() - 1)])
+                .collect()
+        };
+        let mut values = Vec::with_capacity(nx * ny);
+        for by in 0..ny {
+            for bx in 0..nx {
+                let (mut sum, mut count) = (0.0, 0usize);
+                for iy in by * fy..((by + 1) * fy).min(ny0) {
+                    for ix in bx * fx..((bx + 1) * fx).min(nx0) {
+                        let v = map.values[iy * nx0 + ix];
+                        if v.is_finite() {
+                            sum += v;
+                            count += 1;
+                        }
+                    }
+                }
+                values.push(if count > 0 {
+                    sum / count as f64
+                } else {
+                    f64::NAN
+                });
+            }
+        }
+        Grid {
+            nx,
+            ny,
+            x_edges: coarse(edges(&map.x), fx, nx),
+            y_edges: coarse(edges(&map.y), fy, ny),
+            values,
+        }
+    }
+}
+
+/// Cell edges around `centres` (at least one): midpoints inside, half a spacing outside
+/// at both ends; a single cell gets width 1.
+fn edges(centres: &[f64]) -> Vec<f64> {
+    let n = centres.len();
+    if n == 1 {
+        return vec![centres[0] - 0.5, centres[0] + 0.5];
+    }
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(centres[0] - 0.5 * (centres[1] - centres[0]));
+    e.extend(centres.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    e.push(centres[n - 1] + 0.5 * (centres[n - 1] - centres[n - 2]));
+    e
+}

@@ -1,0 +1,285 @@
+//! Line charts: vertically stacked panels sharing one x axis.
+
+use std::ops::Range;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::prelude::*;
+
+use super::{
+    FONT, Figure, PANEL_HEIGHT, TITLE_HEIGHT, Ticks, WIDTH, Y_LABEL_AREA, finite_range, text,
+    titled,
+};
+
+/// One named line: point `i` is `(x[i], y[i])`; both vectors must have the same length.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// Abscissae.
+    pub x: Vec<f64>,
+    /// Ordinates; NaN leaves a gap in the line.
+    pub y: Vec<f64>,
+}
+
+/// One panel of a line figure: its own y axis and legend, the figure's x axis.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Panel {
+    /// Y axis description.
+    pub y_label: String,
+    /// Lines drawn in this panel, each in its own colour.
+    pub series: Vec<Series>,
+    /// Logarithmic y axis; values <= 0 are skipped like NaN.
+    pub log_y: bool,
+}
+
+/// Options for a whole line figure; the default is linear x without markers.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LineOptions {
+    /// Logarithmic x axis (all panels); values <= 0 are skipped like NaN.
+    pub log_x: bool,
+    /// A dot on every point, for sweeps with few points.
+    pub markers: bool,
+}
+
+/// Series colours in order (matplotlib's "tab10"), repeated past ten series.
+const COLOURS: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// Writes `stem.png` and `stem.svg`: `panels` stacked top to bottom over a shared,
+/// linear x axis labelled `x_label` under the bottom panel. Same as [`line_panels_with`]
+/// with [`LineOptions::default`].
+pub fn line_panels(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    panels: &[Panel],
+) -> Result<(), String> {
+    line_panels_with(stem, title, x_label, panels, LineOptions::default())
+}
+
+/// Writes `stem.png` and `stem.svg` like [`line_panels`], with `options` choosing a log
+/// x axis (e.g. error against cost, with `log_y` panels) and point markers.
+///
+/// Errors: no panels, a series whose `x` and `y` lengths differ, or a file that cannot
+/// be written; the message names the file.
+pub fn line_panels_with(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    panels: &[Panel],
+    options: LineOptions,
+) -> Result<(), String> {
+    let fail = |msg: String| format!("{}.png/.svg: {msg}", stem.display());
+    if panels.is_empty() {
+        return Err(fail("no panels to draw".into()));
+    }
+    for (i, panel) in panels.iter().enumerate() {
+        for s in &panel.series {
+            if s.x.len() != s.y.len() {
+                return Err(fail(format!(
+                    "panel {i} ({}), series '{}': {} x values but {} y values",
+                    panel.y_label,
+                    s.label,
+                    s.x.len(),
+                    s.y.len()
+                )));
+            }
+        }
+    }
+    let figure = LineFigure {
+        title,
+        x_label,
+        panels,
+        options,
+    };
+    super::write_both(stem, &figure)
+}
+
+/// Everything [`line_panels_with`] draws.
+struct LineFigure<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    panels: &'a [Panel],
+    options: LineOptions,
+}
+
+impl Figure for LineFigure<'_> {
+    fn size(&self) -> (u32, u32) {
+        (
+            WIDTH,
+            TITLE_HEIGHT + PANEL_HEIGHT * self.panels.len() as u32,
+        )
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let area = titled(root, self.title)?;
+        let parts = area.split_evenly((self.panels.len(), 1));
+        let log_x = self.options.log_x;
+        let all_x = self
+            .panels
+            .iter()
+            .flat_map(|p| p.series.iter().flat_map(|s| s.x.iter().copied()));
+        let x = axis_range(all_x, log_x, false);
+        for (i, (panel, part)) in self.panels.iter().zip(&parts).enumerate() {
+            let x_label = (i + 1 == self.panels.len()).then_some(self.x_label);
+            let all_y = panel.series.iter().flat_map(|s| s.y.iter().copied());
+            let y = axis_range(all_y, panel.log_y, true);
+            let draw = PanelDraw {
+                panel,
+                x_label,
+                options: self.options,
+                ticks: (Ticks::new(&x, log_x), Ticks::new(&y, panel.log_y)),
+            };
+            match (log_x, panel.log_y) {
+                (false, false) => draw.on(part, x.clone(), y),
+                (false, true) => draw.on(part, x.clone(), y.log_scale()),
+                (true, false) => draw.on(part, x.clone().log_scale(), y),
+                (true, true) => draw.on(part, x.clone().log_scale(), y.log_scale()),
+            }?;
+        }
+        root.present().map_err(text)
+    }
+}
+
+/// One panel to draw, whatever its axis types.
+struct PanelDraw<'a> {
+    panel: &'a Panel,
+    /// X axis description, given to the bottom panel only.
+    x_label: Option<&'a str>,
+    options: LineOptions,
+    /// Tick label formats of the x and y axes.
+    ticks: (Ticks, Ticks),
+}
+
+impl PanelDraw<'_> {
+    fn on<DB, X, Y>(&self, area: &DrawingArea<DB, Shift>, x: X, y: Y) -> Result<(), String>
+    where
+        DB: DrawingBackend,
+        X: AsRangedCoord<Value = f64>,
+        Y: AsRangedCoord<Value = f64>,
+        X::CoordDescType: ValueFormatter<f64>,
+        Y::CoordDescType: ValueFormatter<f64>,
+    {
+        let mut chart = ChartBuilder::on(area)
+            .margin_left(10)
+            .margin_right(30)
+            .margin_top(12)
+            .margin_bottom(6)
+            .x_label_area_size(if self.x_label.is_some() { 62 } else { 32 })
+            .y_label_area_size(Y_LABEL_AREA)
+            .build_cartesian_2d(x, y)
+            .map_err(text)?;
+        let x_tick = |v: &f64| self.ticks.0.label(*v);
+        let y_tick = |v: &f64| self.ticks.1.label(*v);
+        let mut mesh = chart.configure_mesh();
+        mesh.x_label_formatter(&x_tick)
+            .y_label_formatter(&y_tick)
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 18))
+            .light_line_style(BLACK.mix(0.04))
+            .y_desc(&self.panel.y_label);
+        if let Some(label) = self.x_label {
+            mesh.x_desc(label);
+        }
+        mesh.draw().map_err(text)?;
+
+        let (log_x, log_y) = (self.options.log_x, self.panel.log_y);
+        for (k, series) in self.panel.series.iter().enumerate() {
+            let colour = COLOURS[k % COLOURS.len()];
+            let line = colour.stroke_width(2);
+            let runs = runs(series, log_x, log_y);
+            let label = if runs.is_empty() {
+                format!("{} (no data)", series.label)
+            } else {
+                series.label.clone()
+            };
+            let dot = if self.options.markers { 4 } else { 0 };
+            // An empty series carries the legend entry; the runs are drawn without one.
+            chart
+                .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                .map_err(text)?
+                .label(label)
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (24, 0)], line)
+                        + Circle::new((12, 0), dot, colour.filled())
+                });
+            for run in &runs {
+                if run.len() > 1 {
+                    chart
+                        .draw_series(LineSeries::new(run.iter().copied(), line))
+                        .map_err(text)?;
+                }
+                // A lone point between gaps would be invisible without its dot.
+                if self.options.markers || run.len() == 1 {
+                    chart
+                        .draw_series(run.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+                        .map_err(text)?;
+                }
+            }
+        }
+        if !self.panel.series.is_empty() {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .margin(10)
+                .label_font((FONT, 15))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.5))
+                .draw()
+                .map_err(text)?;
+        }
+        Ok(())
+    }
+}
+
+/// The drawable stretches of a series: consecutive points that are finite (and positive
+/// on a log axis); anything else breaks the line.
+fn runs(series: &Series, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
+    let ok = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
+    let mut runs = vec![];
+    let mut run = vec![];
+    for (&x, &y) in series.x.iter().zip(&series.y) {
+        if ok(x, log_x) && ok(y, log_y) {
+            run.push((x, y));
+        } else if !run.is_empty() {
+            runs.push(std::mem::take(&mut run));
+        }
+    }
+    if !run.is_empty() {
+        runs.push(run);
+    }
+    runs
+}
+
+/// The axis range covering the drawable `values`: on a log axis whole decades, on a
+/// linear one the finite range, padded by 5% when `pad`; a default when nothing is drawable.
+fn axis_range(values: impl Iterator<Item = f64>, log: bool, pad: bool) -> Range<f64> {
+    if log {
+        let Some((lo, hi)) = finite_range(values.filter(|&v| v > 0.0)) else {
+            return 1.0..10.0;
+        };
+        let lo = 10f64.powf(lo.log10().floor()).max(f64::MIN_POSITIVE);
+        let hi = 10f64.powf(hi.log10().ceil()).max(lo * 10.0).min(f64::MAX);
+        // Nudged outwards so that rounding cannot drop the end decades' ticks.
+        return lo * (1.0 - 1e-9)..(hi * (1.0 + 1e-9)).min(f64::MAX);
+    }
+    let Some((lo, hi)) = finite_range(values) else {
+        return 0.0..1.0;
+    };
+    let (lo, hi) = super::widen(lo, hi);
+    let margin = if pad { 0.05 * (hi - lo) } else { 0.0 };
+    (lo - margin)..(hi + margin)
+}

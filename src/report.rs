@@ -1,0 +1,290 @@
+//! Figures drawn from cached artifacts alone, so `mesoshock figures` redraws them
+//! computing nothing: for one pipeline the paper's Fig. 5 (section-averaged P, u_x and
+//! volume fractions along x), the phase velocities u_f and u_M with the slip that
+//! defines the relaxation zone, an x-t diagram of the mixture pressure, and slices of
+//! density, pressure and u_x through the particles (the paper's Figs. 2-4); for a study
+//! the relaxation length over the first swept parameter.
+
+use crate::config::PipelineConfig;
+use crate::figures::{LineOptions, Map, Panel, Series, line_panels, line_panels_with, maps};
+use crate::io::netcdf::read_snapshot;
+use crate::io::profiles::read_profiles;
+use crate::io::results::read_column;
+use crate::sph::particles::State;
+use crate::stages::scene;
+use crate::study::Summary;
+use std::path::{Path, PathBuf};
+
+/// The cached outputs one pipeline's figures are drawn from.
+pub struct Sources<'a> {
+    /// The configuration (lengths, v0, thresholds).
+    pub config: &'a PipelineConfig,
+    /// impact output (particle snapshots).
+    pub impact: &'a Path,
+    /// average output (profiles).
+    pub average: &'a Path,
+    /// analysis output (fronts, reference snapshot).
+    pub analysis: &'a Path,
+}
+
+fn series(label: &str, x: &[f64], y: &[f64], scale: f64) -> Series {
+    Series {
+        label: label.into(),
+        x: x.to_vec(),
+        y: y.iter().map(|v| v * scale).collect(),
+    }
+}
+
+/// Draw every figure of one pipeline into `dir`; the paths written (without
+/// extension: each is a .png and an .svg).
+pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let c = src.config;
+    let d = c.geometry.diameter;
+    let set = read_profiles(src.average)?;
+    let front = read_column(src.analysis, "front_position")?;
+    let flagged = read_column(src.analysis, "after_reflection")?;
+    // The snapshot shown: the last one no reflected wave has reached, else the last.
+    let k = (0..set.times.len())
+        .rev()
+        .find(|&k| flagged.get(k) == Some(&0.0))
+        .unwrap_or(set.times.len().saturating_sub(1));
+    let t_ns = set.times[k] * 1e9;
+    let x: Vec<f64> = set.x.iter().map(|x| x / d).collect();
+    let mut written = vec![];
+    let stem = dir.join("profiles");
+    line_panels(
+        &stem,
+        &format!("Section averages at t = {t_ns:.3} ns (paper Fig. 5)"),
+        "x / D",
+        &[
+            Panel {
+                y_label: "pressure (GPa)".into(),
+                series: vec![
+                    series("mixture", &x, set.field("pressure_mixture", k), 1e-9),
+                    series("fluid", &x, set.field("pressure_fluid", k), 1e-9),
+                    series("metal", &x, set.field("pressure_metal", k), 1e-9),
+                ],
+                log_y: false,
+            },
+            Panel {
+                y_label: "u_x (m/s)".into(),
+                series: vec![series(
+                    "mixture",
+                    &x,
+                    set.field("velocity_x_mixture", k),
+                    1.0,
+                )],
+                log_y: false,
+            },
+            Panel {
+                y_label: "volume fraction".into(),
+                series: vec![
+                    series("fluid", &x, set.field("volume_fraction_fluid", k), 1.0),
+                    series("metal", &x, set.field("volume_fraction_metal", k), 1.0),
+                ],
+                log_y: false,
+            },
+        ],
+    )?;
+    written.push(stem);
+    // Phase velocities and the slip, with the thresholds that define the zone.
+    let v0 = c.impact.v0;
+    let (uf, um) = (
+        set.field("velocity_x_fluid", k),
+        set.field("velocity_x_metal", k),
+    );
+    let slip: Vec<f64> = uf.iter().zip(um).map(|(a, b)| (a - b).abs() / v0).collect();
+    let mut slip_series = vec![series("|u_f - u_M| / v0", &x, &slip, 1.0)];
+    for thr in &c.analysis.thresholds {
+        slip_series.push(Series {
+            label: format!("threshold {thr}"),
+            x: vec![x[0], x[x.len() - 1]],
+            y: vec![*thr, *thr],
+        });
+    }
+    let stem = dir.join("phase_velocities");
+    line_panels(
+        &stem,
+        &format!(
+            "Phase velocities at t = {t_ns:.3} ns, front at x = {:.2} D",
+            front.get(k).copied().unwrap_or(f64::NAN) / d
+        ),
+        "x / D",
+        &[
+            Panel {
+                y_label: "u_x (m/s)".into(),
+                series: vec![
+                    series("u_f (fluid)", &x, uf, 1.0),
+                    series("u_M (metal)", &x, um, 1.0),
+                ],
+                log_y: false,
+            },
+            Panel {
+                y_label: "slip / v0".into(),
+                series: slip_series,
+                log_y: true,
+            },
+        ],
+    )?;
+    written.push(stem);
+    // x-t diagram: mixture pressure at every snapshot.
+    let n = set.x.len();
+    let stem = dir.join("x_t");
+    maps(
+        &stem,
+        "Mixture pressure over x and t (x-t diagram)",
+        "x / D",
+        "t (ns)",
+        &[Map {
+            title: "section-averaged mixture pressure".into(),
+            x: x.clone(),
+            y: set.times.iter().map(|t| t * 1e9).collect(),
+            values: (0..set.times.len())
+                .flat_map(|k| set.field("pressure_mixture", k).iter().map(|p| p * 1e-9))
+                .collect(),
+            colour_label: "P (GPa)".into(),
+        }],
+    )?;
+    debug_assert_eq!(n, x.len());
+    written.push(stem);
+    if c.geometry.dims >= 2 {
+        let stem = dir.join("slices");
+        let centre = front
+            .get(k)
+            .copied()
+            .filter(|f| f.is_finite())
+            .unwrap_or(0.0);
+        match c.geometry.dims {
+            2 => slices::<2>(src, k, centre, &stem)?,
+            _ => slices::<3>(src, k, centre, &stem)?,
+        }
+        written.push(stem);
+    }
+    Ok(written)
+}
+
+/// Density, pressure and u_x in the lattice plane nearest z = L_z / 2 (3D)
+/// over a window of 40 D along x centred on the front (the whole box if shorter).
+fn slices<const D: usize>(src: &Sources, k: usize, centre: f64, stem: &Path) -> Result<(), String> {
+    let c = src.config;
+    let g = &c.geometry;
+    let h = g.diameter / g.particles_per_diameter as f64;
+    let state: State<D> = read_snapshot(src.impact, k)?;
+    let materials = scene::materials(c)?;
+    let half = 20.0 * g.diameter;
+    let (lo, hi) = (
+        (centre - half).max(-g.fluid_length),
+        (centre + half).min(g.suspension_length),
+    );
+    let nx = (((hi - lo) / h).round() as usize).max(1);
+    let ny = ((g.cross_section / h).round() as usize).max(1);
+    let mut sums = vec![[0.0f64; 4]; nx * ny];
+    let p = &state.particles;
+    // The lattice plane nearest the middle, with room for particles that moved a little.
+    let plane = ((ny / 2) as f64 + 0.5) * h;
+    for i in 0..p.len() {
+        let x = p.x[i];
+        if D == 3 && (x[2] - plane).abs() > 0.75 * h {
+            continue;
+        }
+        if x[0] < lo || x[0] >= hi {
+            continue;
+        }
+        let ix = (((x[0] - lo) / h) as usize).min(nx - 1);
+        let iy = ((x[1].rem_euclid(g.cross_section) / h) as usize).min(ny - 1);
+        let m = materials.get(p.material[i]);
+        let pressure = m
+            .eos
+            .state(p.rho[i], p.internal_energy(i))
+            .map(|s| s.p)
+            .unwrap_or(f64::NAN);
+        let cell = &mut sums[iy * nx + ix];
+        cell[0] += p.rho[i];
+        cell[1] += pressure;
+        cell[2] += p.v[i][0];
+        cell[3] += 1.0;
+    }
+    let field = |f: usize, scale: f64| -> Vec<f64> {
+        sums.iter()
+            .map(|s| {
+                if s[3] > 0.0 {
+                    s[f] / s[3] * scale
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect()
+    };
+    let xs: Vec<f64> = (0..nx)
+        .map(|i| (lo + (i as f64 + 0.5) * h) / g.diameter)
+        .collect();
+    let ys: Vec<f64> = (0..ny).map(|i| (i as f64 + 0.5) * h / g.diameter).collect();
+    let map = |title: &str, values, label: &str| Map {
+        title: title.into(),
+        x: xs.clone(),
+        y: ys.clone(),
+        values,
+        colour_label: label.into(),
+    };
+    let plane = if D == 3 {
+        "the lattice plane nearest z = L_z / 2"
+    } else {
+        "the plane"
+    };
+    maps(
+        stem,
+        &format!(
+            "Particles in {plane} at t = {:.3} ns (paper Figs. 2-4)",
+            state.t * 1e9
+        ),
+        "x / D",
+        "y / D",
+        &[
+            map("density", field(0, 1.0), "kg/m3"),
+            map("pressure", field(1, 1e-9), "GPa"),
+            map("x velocity", field(2, 1.0), "m/s"),
+        ],
+    )
+}
+
+/// The study's plot: relaxation length (in D) over the first swept parameter, one line
+/// per threshold; `dir/relaxation_length.{png,svg}`.
+pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let Some(parameter) = summary.parameters.first() else {
+        return Ok(vec![]);
+    };
+    let x: Vec<f64> = summary
+        .rows
+        .iter()
+        .map(|r| r.values[0].parse().unwrap_or(f64::NAN))
+        .collect();
+    let lines: Vec<Series> = summary
+        .columns()
+        .into_iter()
+        .filter(|c| c.starts_with("relaxation_length_D_"))
+        .map(|c| Series {
+            label: format!(
+                "|u_f - u_M| > {} v0",
+                c.trim_start_matches("relaxation_length_D_")
+            ),
+            x: x.clone(),
+            y: summary.column(&c),
+        })
+        .collect();
+    let stem = dir.join("relaxation_length");
+    line_panels_with(
+        &stem,
+        &format!("Relaxation length over {parameter}"),
+        parameter,
+        &[Panel {
+            y_label: "relaxation length / D".into(),
+            series: lines,
+            log_y: false,
+        }],
+        LineOptions {
+            log_x: false,
+            markers: true,
+        },
+    )?;
+    Ok(vec![stem])
+}

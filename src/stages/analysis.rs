@@ -1,0 +1,603 @@
+//! Analysis: what the run says about the physics, each number beside its analytic
+//! value. From the section-averaged profiles: the shock front at every snapshot (where
+//! the mixture velocity crosses halfway between the states ahead and behind) and its
+//! speed in the fluid and in the suspension; the post-shock plateau in the fluid
+//! against its Hugoniot and in the suspension against the equilibrium-mixture
+//! Hugoniot; the relaxation length (how far behind the front |u_f - u_M| still exceeds
+//! each threshold times v0, in D); the metal volume fraction ahead of and behind the
+//! front (unchanged but for each phase's own compression means no compaction). From
+//! the particles: the aspect ratio of the inclusions behind and ahead of the front.
+//! Every snapshot that waves reflected from a wall may already have reached is flagged
+//! (stages::waves), and the headline results come from the last unflagged one.
+
+use super::inclusions::{Membership, shape};
+use super::waves::Waves;
+use super::{as_pairs, output_attributes};
+use crate::config::{AnalysisParams, PipelineConfig};
+use crate::engine::stage::{Stage, StageContext};
+use crate::io::netcdf::{global_attributes, read_snapshot, read_state, read_table};
+use crate::io::profiles::{ProfileSet, read_profiles};
+use crate::io::results::{Column, write_results};
+use crate::io::schema;
+use crate::sph::Vector;
+use crate::sph::particles::State;
+
+/// The analysis stage.
+pub struct AnalysisStage {
+    /// Its parameters.
+    pub params: AnalysisParams,
+    /// The whole configuration (scene, materials, v0 for the analytic values).
+    pub config: PipelineConfig,
+}
+
+/// What one snapshot shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SnapshotResult {
+    /// Time, s.
+    pub t: f64,
+    /// Measured front position, m (NaN when none is found).
+    pub front: f64,
+    /// Relaxation length for each threshold, in D (NaN before the front is in the
+    /// suspension).
+    pub lengths: Vec<f64>,
+    /// Whether a reflected wave may have reached the front or the zone behind it.
+    pub reflected: bool,
+    /// Mean aspect ratio of the inclusions behind the front (NaN if none).
+    pub shape_behind: f64,
+    /// Mean aspect ratio of the inclusions ahead of the front (NaN if none).
+    pub shape_ahead: f64,
+}
+
+/// A measured value and its analytic counterpart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// Attribute stem, e.g. "fluid_pressure".
+    pub name: &'static str,
+    /// What it is, with the unit it is printed in.
+    pub label: &'static str,
+    /// Scale from SI to the printed unit.
+    pub scale: f64,
+    /// Simulated (NaN when the run holds no snapshot to measure it in).
+    pub simulated: f64,
+    /// Analytic.
+    pub exact: f64,
+}
+
+impl Comparison {
+    /// (simulated - exact) / |exact|.
+    pub fn relative_difference(&self) -> f64 {
+        (self.simulated - self.exact) / self.exact.abs()
+    }
+}
+
+/// Where `u` (bins at `x`, scanned from the right, NaN bins skipped) first rises above
+/// `level`, interpolated between bin centres; None if the first bin already does or
+/// none does.
+pub fn front_position(x: &[f64], u: &[f64], level: f64) -> Option<f64> {
+    let mut ahead: Option<usize> = None;
+    for b in (0..x.len()).rev().filter(|&b| u[b].is_finite()) {
+        if u[b] > level {
+            let a = ahead?;
+            let w = (level - u[b]) / (u[a] - u[b]);
+            return Some(x[b] + w * (x[a] - x[b]));
+        }
+        ahead = Some(b);
+    }
+    None
+}
+
+/// How far behind `front` the slip |u_f - u_M| last exceeds `limit`, looking at bins
+/// between `back` and the front: 0 if it never does.
+pub fn relaxation_length(
+    x: &[f64],
+    uf: &[f64],
+    um: &[f64],
+    front: f64,
+    back: f64,
+    limit: f64,
+) -> f64 {
+    (0..x.len())
+        .filter(|&b| x[b] > back && x[b] <= front)
+        .find(|&b| (uf[b] - um[b]).abs() > limit)
+        .map_or(0.0, |b| front - x[b])
+}
+
+/// Mean of the finite values of `f` over bins with centres in [lo, hi].
+fn plateau(x: &[f64], f: &[f64], lo: f64, hi: f64) -> f64 {
+    let (sum, n) = x
+        .iter()
+        .zip(f)
+        .filter(|(x, v)| **x >= lo && **x <= hi && v.is_finite())
+        .fold((0.0, 0usize), |(s, n), (_, v)| (s + v, n + 1));
+    if n > 0 { sum / n as f64 } else { f64::NAN }
+}
+
+/// Least-squares slope of x over t; with one point, the slope from `origin` (t, x).
+fn speed(points: &[(f64, f64)], origin: (f64, f64)) -> f64 {
+    match points {
+        [] => f64::NAN,
+        [(t, x)] => (x - origin.1) / (t - origin.0),
+        _ => {
+            let n = points.len() as f64;
+            let (mt, mx) = points
+                .iter()
+                .fold((0.0, 0.0), |(a, b), (t, x)| (a + t / n, b + x / n));
+            let (num, den) = points.iter().fold((0.0, 0.0), |(a, b), (t, x)| {
+                (a + (t - mt) * (x - mx), b + (t - mt) * (t - mt))
+            });
+            num / den
+        }
+    }
+}
+
+/// Everything the analysis finds, before it is written.
+#[derive(Clone, Debug)]
+pub struct Findings {
+    /// Per snapshot.
+    pub snapshots: Vec<SnapshotResult>,
+    /// Measured against analytic.
+    pub comparisons: Vec<Comparison>,
+    /// The snapshot the suspension results come from (None: the front never entered
+    /// the suspension).
+    pub reference: Option<usize>,
+    /// The analytic wave pattern.
+    pub waves: Waves,
+}
+
+impl AnalysisStage {
+    /// The analysis of profiles `set` and particle snapshots (via `snapshot`), with the
+    /// initial lattice `initial`, the inclusion centres and the realised phi.
+    fn findings<const D: usize>(
+        &self,
+        set: &ProfileSet,
+        mut snapshot: impl FnMut(usize) -> Result<State<D>, String>,
+        initial: &State<D>,
+        centres: &[Vector<D>],
+        phi: f64,
+    ) -> Result<Findings, String> {
+        let c = &self.config;
+        let (d, v0) = (c.geometry.diameter, c.impact.v0);
+        let margin = self.params.margin * d;
+        let waves = Waves::of(c, phi)?;
+        let x = &set.x;
+        let membership = Membership::find(initial, centres, 0.5 * d, c.geometry.cross_section);
+        let shapes0: Vec<_> = (0..centres.len())
+            .map(|k| membership.moments(initial, k).map(|m| m.1))
+            .collect();
+        let mut snapshots = Vec::new();
+        for (k, &t) in set.times.iter().enumerate() {
+            let in_suspension = t > waves.contact_time;
+            let behind = if in_suspension {
+                waves.mixture_velocity
+            } else {
+                0.0
+            };
+            let front = front_position(x, set.field("velocity_x_mixture", k), 0.5 * (behind - v0))
+                .unwrap_or(f64::NAN);
+            let contact = waves.contact_position(t);
+            let lengths: Vec<f64> = self
+                .params
+                .thresholds
+                .iter()
+                .map(|thr| {
+                    if in_suspension && front > contact {
+                        relaxation_length(
+                            x,
+                            set.field("velocity_x_fluid", k),
+                            set.field("velocity_x_metal", k),
+                            front,
+                            contact + margin,
+                            thr * v0,
+                        ) / d
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .collect();
+            let zone = lengths
+                .iter()
+                .copied()
+                .filter(|l| l.is_finite())
+                .fold(0.0, f64::max)
+                * d;
+            let state = snapshot(k)?;
+            let (mut behind_sum, mut ahead_sum) = ((0.0, 0usize), (0.0, 0usize));
+            for (i, s0) in shapes0.iter().enumerate() {
+                let (Some(s0), Some((centroid, cov))) = (s0, membership.moments(&state, i)) else {
+                    continue;
+                };
+                let a = shape(&cov, s0);
+                if centroid[0] < front - 0.5 * d {
+                    behind_sum = (behind_sum.0 + a, behind_sum.1 + 1);
+                } else if centroid[0] > front + 0.5 * d {
+                    ahead_sum = (ahead_sum.0 + a, ahead_sum.1 + 1);
+                }
+            }
+            let mean = |(s, n): (f64, usize)| if n > 0 { s / n as f64 } else { f64::NAN };
+            snapshots.push(SnapshotResult {
+                t,
+                front,
+                lengths,
+                reflected: waves.reflected(t, zone + margin),
+                shape_behind: mean(behind_sum),
+                shape_ahead: mean(ahead_sum),
+            });
+        }
+        // The fluid: the last snapshot before the contact with a plateau to measure.
+        let fluid_points: Vec<(usize, f64, f64)> = snapshots
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.t < waves.contact_time && s.front.is_finite())
+            .map(|(k, s)| (k, s.t, s.front))
+            .collect();
+        let fluid = fluid_points
+            .iter()
+            .rev()
+            .find(|(_, _, f)| f - margin > -c.geometry.fluid_length + margin);
+        let fluid_plateau = |name: &str| {
+            fluid.map_or(f64::NAN, |&(k, _, f)| {
+                plateau(
+                    x,
+                    set.field(name, k),
+                    -c.geometry.fluid_length + margin,
+                    f - margin,
+                )
+            })
+        };
+        let fluid_speed = speed(
+            &fluid_points.iter().map(|p| (p.1, p.2)).collect::<Vec<_>>(),
+            (0.0, -c.geometry.fluid_length),
+        );
+        // The suspension: the last unflagged snapshot with the front inside it, else the
+        // last with the front inside it.
+        let inside: Vec<usize> = (0..snapshots.len())
+            .filter(|&k| {
+                let s = &snapshots[k];
+                s.t > waves.contact_time
+                    && s.front.is_finite()
+                    && s.front > waves.contact_position(s.t) + 2.0 * margin
+            })
+            .collect();
+        let reference = inside
+            .iter()
+            .rev()
+            .find(|&&k| !snapshots[k].reflected)
+            .or(inside.last())
+            .copied();
+        let mixture_speed = speed(
+            &inside
+                .iter()
+                .filter(|&&k| !snapshots[k].reflected)
+                .map(|&k| (snapshots[k].t, snapshots[k].front))
+                .collect::<Vec<_>>(),
+            (
+                waves.contact_time,
+                waves.contact_position(waves.contact_time),
+            ),
+        );
+        let (zone_behind, zone_ahead) = reference.map_or((None, None), |k| {
+            let s = &snapshots[k];
+            let zone = s.lengths.iter().copied().fold(0.0, f64::max) * d;
+            let back = waves.contact_position(s.t) + margin;
+            let wall = c.geometry.suspension_length - v0 * s.t;
+            (
+                Some((k, back, (s.front - zone - margin).max(back))),
+                Some((k, s.front + margin, wall - margin)),
+            )
+        });
+        let mixture_plateau = |name: &str, zone: Option<(usize, f64, f64)>| {
+            zone.map_or(f64::NAN, |(k, lo, hi)| {
+                plateau(x, set.field(name, k), lo, hi)
+            })
+        };
+        let comparisons = vec![
+            Comparison {
+                name: "fluid_shock_speed",
+                label: "shock speed in the fluid, wall frame (m/s)",
+                scale: 1.0,
+                simulated: fluid_speed,
+                exact: waves.fluid_shock_speed,
+            },
+            Comparison {
+                name: "fluid_pressure",
+                label: "pressure behind the shock in the fluid (GPa)",
+                scale: 1e-9,
+                simulated: fluid_plateau("pressure_mixture"),
+                exact: waves.fluid_pressure,
+            },
+            Comparison {
+                name: "fluid_density",
+                label: "density behind the shock in the fluid (kg/m3)",
+                scale: 1.0,
+                simulated: fluid_plateau("density_mixture"),
+                exact: waves.fluid_density,
+            },
+            Comparison {
+                name: "mixture_shock_speed",
+                label: "shock speed in the suspension, wall frame (m/s)",
+                scale: 1.0,
+                simulated: mixture_speed,
+                exact: waves.mixture_shock_speed,
+            },
+            Comparison {
+                name: "mixture_pressure",
+                label: "pressure behind the zone in the suspension (GPa)",
+                scale: 1e-9,
+                simulated: mixture_plateau("pressure_mixture", zone_behind),
+                exact: waves.mixture_pressure,
+            },
+            Comparison {
+                name: "mixture_velocity",
+                label: "mixture velocity behind the zone (m/s)",
+                scale: 1.0,
+                simulated: mixture_plateau("velocity_x_mixture", zone_behind),
+                exact: waves.mixture_velocity,
+            },
+            Comparison {
+                name: "mixture_density",
+                label: "mixture density behind the zone (kg/m3)",
+                scale: 1.0,
+                simulated: mixture_plateau("density_mixture", zone_behind),
+                exact: waves.mixture_density,
+            },
+            Comparison {
+                name: "metal_fraction_ahead",
+                label: "metal volume fraction ahead of the front",
+                scale: 1.0,
+                simulated: mixture_plateau("volume_fraction_metal", zone_ahead),
+                exact: waves.metal_fraction_ahead,
+            },
+            Comparison {
+                name: "metal_fraction_behind",
+                label: "metal volume fraction behind the zone (no compaction)",
+                scale: 1.0,
+                simulated: mixture_plateau("volume_fraction_metal", zone_behind),
+                exact: waves.metal_fraction_behind,
+            },
+        ];
+        Ok(Findings {
+            snapshots,
+            comparisons,
+            reference,
+            waves,
+        })
+    }
+
+    fn run_dim<const D: usize>(&self, ctx: &StageContext) -> Result<(), String> {
+        let [average, impact, geometry] = &ctx.inputs[..] else {
+            return Err("analysis reads average, impact and geometry".into());
+        };
+        let set = read_profiles(average)?;
+        let initial: State<D> = read_state(geometry)?;
+        let centres: Vec<Vector<D>> = read_table(geometry, &schema::INCLUSION_CENTRES)?
+            .chunks_exact(D)
+            .map(Vector::<D>::from_column_slice)
+            .collect();
+        let phi = global_attributes(geometry)?
+            .into_iter()
+            .find(|(k, _)| k == "phi_realised")
+            .and_then(|(_, v)| v.parse::<f64>().ok())
+            .ok_or_else(|| format!("{}: no phi_realised attribute", geometry.display()))?;
+        let f = self.findings(
+            &set,
+            |k| read_snapshot::<D>(impact, k),
+            &initial,
+            &centres,
+            phi,
+        )?;
+        report(&f, &self.params.thresholds);
+        self.write(ctx, &f)
+    }
+
+    fn write(&self, ctx: &StageContext, f: &Findings) -> Result<(), String> {
+        let thresholds = &self.params.thresholds;
+        let (n, m) = (f.snapshots.len(), thresholds.len());
+        let mut numbers: Vec<(String, f64)> = vec![];
+        for c in &f.comparisons {
+            numbers.push((format!("{}_simulated", c.name), c.simulated));
+            numbers.push((format!("{}_exact", c.name), c.exact));
+            numbers.push((
+                format!("{}_relative_difference", c.name),
+                c.relative_difference(),
+            ));
+        }
+        let w = &f.waves;
+        numbers.push(("contact_time".into(), w.contact_time));
+        numbers.push(("right_wall_time".into(), w.right_wall_time));
+        if let Some(k) = f.reference {
+            let s = &f.snapshots[k];
+            numbers.push(("reference_time".into(), s.t));
+            numbers.push((
+                "reference_after_reflection".into(),
+                s.reflected as u8 as f64,
+            ));
+            for (thr, l) in thresholds.iter().zip(&s.lengths) {
+                numbers.push((format!("relaxation_length_D_{thr}"), *l));
+            }
+            numbers.push(("aspect_ratio_behind".into(), s.shape_behind));
+            numbers.push(("aspect_ratio_ahead".into(), s.shape_ahead));
+        }
+        let mut text = vec![];
+        if self.config.geometry.fluid == "water" {
+            text.push((
+                "paper_note",
+                format!(
+                    "The paper states 7.5 GPa behind the shock in water; its Table 1 EOS gives {:.3} GPa for water hit at {} m/s (the analytic value above). The simulated value is compared with the EOS, not with the paper.",
+                    w.fluid_pressure * 1e-9,
+                    w.v0
+                ),
+            ));
+        }
+        let attrs = output_attributes(self.name(), ctx.key, &self.params, &text)?;
+        let per = |get: &dyn Fn(&SnapshotResult) -> f64| {
+            f.snapshots.iter().map(get).collect::<Vec<f64>>()
+        };
+        let times = per(&|s| s.t);
+        let front = per(&|s| s.front);
+        let exact = per(&|s| w.front_position(s.t));
+        let flag = per(&|s| s.reflected as u8 as f64);
+        let behind = per(&|s| s.shape_behind);
+        let ahead = per(&|s| s.shape_ahead);
+        let lengths: Vec<f64> = f.snapshots.iter().flat_map(|s| s.lengths.clone()).collect();
+        let one = ["snapshot"];
+        let two = ["snapshot", "threshold"];
+        write_results(
+            &ctx.output_path(self),
+            &[("snapshot", n), ("threshold", m)],
+            &as_pairs(&attrs),
+            &numbers,
+            &[
+                Column::of(&schema::SNAPSHOT_TIME, &one, &times),
+                Column {
+                    name: "threshold",
+                    units: "1",
+                    long_name: "slip threshold as a fraction of v0",
+                    dims: &["threshold"],
+                    data: thresholds,
+                },
+                Column {
+                    name: "front_position",
+                    units: "m",
+                    long_name: "shock front position (mixture velocity halfway between the states ahead and behind)",
+                    dims: &one,
+                    data: &front,
+                },
+                Column {
+                    name: "front_position_exact",
+                    units: "m",
+                    long_name: "shock front position from the Hugoniots",
+                    dims: &one,
+                    data: &exact,
+                },
+                Column {
+                    name: "relaxation_length",
+                    units: "1",
+                    long_name: "distance behind the front over which |u_f - u_M| exceeds threshold * v0, in D",
+                    dims: &two,
+                    data: &lengths,
+                },
+                Column {
+                    name: "after_reflection",
+                    units: "1",
+                    long_name: "1 where a wave reflected from a wall may have reached the front or the zone behind it",
+                    dims: &one,
+                    data: &flag,
+                },
+                Column {
+                    name: "aspect_ratio_behind",
+                    units: "1",
+                    long_name: "mean aspect ratio of the inclusions behind the front (thickness ratio in 1D)",
+                    dims: &one,
+                    data: &behind,
+                },
+                Column {
+                    name: "aspect_ratio_ahead",
+                    units: "1",
+                    long_name: "mean aspect ratio of the inclusions ahead of the front",
+                    dims: &one,
+                    data: &ahead,
+                },
+            ],
+        )
+    }
+}
+
+/// Print the findings: each measured value beside its analytic one.
+pub fn report(f: &Findings, thresholds: &[f64]) {
+    eprintln!(
+        "analysis: the shock reaches the suspension at {:.3} ns and the right wall at {:.3} ns (Hugoniots)",
+        f.waves.contact_time * 1e9,
+        f.waves.right_wall_time * 1e9
+    );
+    eprintln!(
+        "  {:<56} {:>12} {:>12} {:>9}",
+        "quantity", "simulated", "exact", "diff"
+    );
+    for c in &f.comparisons {
+        eprintln!(
+            "  {:<56} {:>12.4} {:>12.4} {:>+8.2}%",
+            c.label,
+            c.simulated * c.scale,
+            c.exact * c.scale,
+            100.0 * c.relative_difference()
+        );
+    }
+    for s in &f.snapshots {
+        let lengths: Vec<String> = thresholds
+            .iter()
+            .zip(&s.lengths)
+            .map(|(t, l)| format!("L({t}) = {l:.2} D"))
+            .collect();
+        eprintln!(
+            "  t = {:.3} ns: front {:+.3} um, {}, aspect behind {:.3} ahead {:.3}{}",
+            s.t * 1e9,
+            s.front * 1e6,
+            lengths.join(", "),
+            s.shape_behind,
+            s.shape_ahead,
+            if s.reflected {
+                " [after reflection]"
+            } else {
+                ""
+            }
+        );
+    }
+}
+
+impl Stage for AnalysisStage {
+    fn name(&self) -> &str {
+        "analysis"
+    }
+    fn version(&self) -> u32 {
+        1
+    }
+    fn params(&self) -> serde_yaml::Value {
+        serde_yaml::to_value(&self.params).expect("parameters serialise")
+    }
+    fn inputs(&self) -> Vec<String> {
+        vec!["average".into(), "impact".into(), "geometry".into()]
+    }
+    fn run(&self, ctx: &StageContext) -> Result<(), String> {
+        match self.config.geometry.dims {
+            1 => self.run_dim::<1>(ctx),
+            2 => self.run_dim::<2>(ctx),
+            _ => self.run_dim::<3>(ctx),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn front_is_interpolated_where_the_velocity_crosses_the_level() {
+        let x = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let u = [0.0, 0.0, -500.0, -2000.0, f64::NAN];
+        // Halfway level -1000 lies between x = 2 (-500) and x = 3 (-2000): at 2 + 1/3.
+        let f = front_position(&x, &u, -1000.0).unwrap();
+        assert!((f - (2.0 + 1.0 / 3.0)).abs() < 1e-12, "{f}");
+        assert_eq!(front_position(&x, &[0.0; 5], -1000.0), None);
+        assert_eq!(front_position(&x, &[-2000.0; 5], -1000.0), None);
+    }
+
+    #[test]
+    fn relaxation_length_is_the_last_exceedance_behind_the_front() {
+        let x = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let uf = [0.0, 0.0, 0.0, 0.0, 0.0, -2000.0];
+        let um = [0.0, 5.0, 30.0, 100.0, 800.0, -2000.0];
+        let front = 4.5;
+        assert_eq!(relaxation_length(&x, &uf, &um, front, -1.0, 50.0), 1.5);
+        assert_eq!(relaxation_length(&x, &uf, &um, front, -1.0, 20.0), 2.5);
+        assert_eq!(relaxation_length(&x, &uf, &um, front, 2.5, 1.0), 1.5);
+        assert_eq!(relaxation_length(&x, &uf, &um, front, -1.0, 1000.0), 0.0);
+    }
+
+    #[test]
+    fn speed_fits_a_line_or_uses_the_origin() {
+        let pts = [(1.0, 3.0), (2.0, 5.0), (3.0, 7.0)];
+        assert!((speed(&pts, (0.0, 0.0)) - 2.0).abs() < 1e-12);
+        assert!((speed(&pts[..1], (0.0, -1.0)) - 4.0).abs() < 1e-12);
+        assert!(speed(&[], (0.0, 0.0)).is_nan());
+    }
+}

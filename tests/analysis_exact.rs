@@ -1,0 +1,72 @@
+//! The whole pipeline on a 1D scene, read through its analysis: the post-shock state in
+//! the water and the shock speed it prints match the Hugoniot (12.32 GPa,
+//! 1480.8 kg/m3, 4160 m/s for water hit at 2000 m/s onto the wall), and the analysis's
+//! own front positions follow the exact front before the contact.
+
+use mesoshock::config;
+use mesoshock::engine::runner::RunOptions;
+use mesoshock::engine::store::Store;
+use mesoshock::io::results::{read_column, read_number};
+use mesoshock::stages::registry;
+use std::path::Path;
+
+const SCENE: &str = "
+geometry: {dims: 1, diameter: 1.0e-6, particles_per_diameter: 20, fluid_length: 20.0e-6,
+           suspension_length: 10.0e-6, cross_section: 1.0e-6, phi: 0.3, seed: 3}
+impact: {v0: 2000.0, t_end: 4.5e-9, snapshots: [1.0e-9, 2.0e-9, 3.0e-9, 3.5e-9, 4.0e-9]}
+";
+
+#[test]
+fn analysis_of_a_1d_run_matches_the_hugoniot_in_the_water() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = config::parse(SCENE, Path::new("scene.yaml")).unwrap();
+    let pipeline = registry::pipeline(&cfg).unwrap();
+    let store = Store::open(&dir.path().join("artifacts")).unwrap();
+    let options = RunOptions {
+        threads: 1,
+        ..RunOptions::default()
+    };
+    let reports = pipeline.run(&store, &options, |_| {}).unwrap();
+    let analysis = &reports.last().unwrap().output;
+    for (name, tolerance) in [
+        ("fluid_pressure", 0.01),
+        ("fluid_density", 0.01),
+        ("fluid_shock_speed", 0.01),
+    ] {
+        let sim = read_number(analysis, &format!("{name}_simulated")).unwrap();
+        let exact = read_number(analysis, &format!("{name}_exact")).unwrap();
+        println!("{name}: simulated {sim:.6e}, exact {exact:.6e}");
+        assert!(
+            (sim - exact).abs() < tolerance * exact,
+            "{name}: {sim} against {exact}"
+        );
+    }
+    assert!((read_number(analysis, "fluid_pressure_exact").unwrap() - 12.32e9).abs() < 1e6);
+    // Before the contact (3.25 ns) every measured front is within two particle spacings
+    // of the exact one.
+    let t = read_column(analysis, "snapshot_time").unwrap();
+    let front = read_column(analysis, "front_position").unwrap();
+    let exact = read_column(analysis, "front_position_exact").unwrap();
+    for k in 0..t.len() {
+        println!(
+            "t = {:.2} ns: front {:+.4} um, exact {:+.4} um",
+            t[k] * 1e9,
+            front[k] * 1e6,
+            exact[k] * 1e6
+        );
+        if t[k] < 3.25e-9 {
+            assert!((front[k] - exact[k]).abs() < 0.1e-6, "t = {}", t[k]);
+        }
+    }
+    for name in [
+        "mixture_shock_speed",
+        "mixture_pressure",
+        "metal_fraction_behind",
+    ] {
+        println!(
+            "{name}: simulated {:.5e}, exact {:.5e} (layers, not an equilibrium mixture)",
+            read_number(analysis, &format!("{name}_simulated")).unwrap(),
+            read_number(analysis, &format!("{name}_exact")).unwrap()
+        );
+    }
+}
