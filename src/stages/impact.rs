@@ -8,6 +8,7 @@
 //! checksum holds and produces the same bytes as an uninterrupted run (a step depends
 //! only on the state at its start).
 
+use super::progress::Progress;
 use super::{as_pairs, output_attributes, scene};
 use crate::config::{ImpactParams, LimiterName, OrderName, PipelineConfig};
 use crate::engine::stage::{Stage, StageContext};
@@ -40,61 +41,11 @@ struct Recorder<'a> {
     work: &'a Path,
     names: [&'a str; 2],
     interval: f64,
+    t_end: f64,
     last_checkpoint: f64,
     history: Vec<f64>,
     error: Option<String>,
     progress: Progress,
-}
-
-/// A bar on a terminal, a plain line every tenth of the run otherwise.
-struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-    t_end: f64,
-    next_line: f64,
-}
-
-impl Progress {
-    fn new(t_end: f64, t: f64) -> Self {
-        use std::io::IsTerminal;
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let bar = indicatif::ProgressBar::new(1000);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template("impact [{bar:40}] {msg} eta {eta}")
-                    .expect("a valid template"),
-            );
-            bar
-        });
-        Self {
-            bar,
-            t_end,
-            next_line: t + 0.1 * t_end,
-        }
-    }
-
-    fn update(&mut self, t: f64, step: u64) {
-        let msg = format!(
-            "t = {:.3} / {:.3} ns, step {step}",
-            t * 1e9,
-            self.t_end * 1e9
-        );
-        match &self.bar {
-            Some(bar) => {
-                bar.set_position((1000.0 * t / self.t_end) as u64);
-                bar.set_message(msg);
-            }
-            None if t >= self.next_line => {
-                eprintln!("impact: {msg}");
-                self.next_line += 0.1 * self.t_end;
-            }
-            None => {}
-        }
-    }
-
-    fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
-    }
 }
 
 fn checkpoint_paths(work: &Path, step: u64) -> (PathBuf, PathBuf) {
@@ -148,7 +99,15 @@ impl<const D: usize> Observer<D> for Recorder<'_> {
             totals.energy,
             totals.momentum[0],
         ]);
-        self.progress.update(state.t, state.step);
+        self.progress.update(
+            state.t / self.t_end,
+            &format!(
+                "t = {:.3} / {:.3} ns, step {}",
+                state.t * 1e9,
+                self.t_end * 1e9,
+                state.step
+            ),
+        );
         if state.t >= self.last_checkpoint + self.interval {
             if let Err(e) = self.checkpoint(state) {
                 self.error = Some(e);
@@ -247,10 +206,11 @@ impl ImpactStage {
             work,
             names,
             interval: p.checkpoint_interval.unwrap_or(p.t_end / 10.0),
+            t_end: p.t_end,
             last_checkpoint: state.t,
             history,
             error: None,
-            progress: Progress::new(p.t_end, state.t),
+            progress: Progress::new("impact", state.t / p.t_end),
         };
         for (k, &target) in targets.iter().enumerate() {
             let snap = work.join(format!("snap-{k:04}.nc"));

@@ -7,6 +7,7 @@ pub mod average;
 pub mod geometry;
 pub mod impact;
 pub mod inclusions;
+pub mod progress;
 pub mod registry;
 pub mod relax;
 pub mod scene;

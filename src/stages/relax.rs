@@ -4,6 +4,7 @@
 //! is already the equilibrium (rho0, e = 0, P = 0 exactly): it ends at once with a
 //! residual of zero and says so.
 
+use super::progress::Progress;
 use super::{as_pairs, output_attributes, scene};
 use crate::config::{PipelineConfig, RelaxParams};
 use crate::engine::stage::{Stage, StageContext};
@@ -71,12 +72,27 @@ impl RelaxStage {
             )?;
             let keep = 1.0 - self.params.damping;
             let mut k = 0;
+            // Done: how far the residual has fallen from its first value to the
+            // tolerance, on a log scale.
+            let mut progress = Progress::new("relax", 0.0);
+            let mut first: Option<f64> = None;
             loop {
                 let total = state.particles.totals();
                 let kinetic: f64 = (0..state.particles.len())
                     .map(|i| 0.5 * state.particles.m[i] * state.particles.v[i].norm_squared())
                     .sum();
                 let residual = kinetic / total.mass;
+                let start = *first.get_or_insert(residual);
+                if start > self.params.tolerance && residual > 0.0 {
+                    let done = (start / residual).ln() / (start / self.params.tolerance).ln();
+                    progress.update(
+                        done,
+                        &format!(
+                            "step {k}, residual {residual:.3e} J/kg, tolerance {:.3e}",
+                            self.params.tolerance
+                        ),
+                    );
+                }
                 if residual < self.params.tolerance || k >= self.params.max_steps {
                     if residual >= self.params.tolerance {
                         return Err(format!(
@@ -84,6 +100,7 @@ impl RelaxStage {
                             self.params.tolerance
                         ));
                     }
+                    progress.finish();
                     break (k, residual);
                 }
                 solver
@@ -100,8 +117,10 @@ impl RelaxStage {
         // Relaxation time is not physical time: the impact starts its clock at zero.
         state.t = 0.0;
         state.step = 0;
-        let note = if steps == 0 {
+        let note = if p0 == 0.0 {
             "P0 = 0 on the lattice: equilibrium from the start, residual zero"
+        } else if steps == 0 {
+            "uniform P0 at rest: equilibrium from the start, residual zero"
         } else {
             "damped to the tolerance"
         };
