@@ -7,9 +7,10 @@
 
 use crate::config::PipelineConfig;
 use crate::figures::{LineOptions, Map, Panel, Series, line_panels, line_panels_with, maps};
+use crate::io::nc::read_column;
 use crate::io::netcdf::read_snapshot;
 use crate::io::profiles::read_profiles;
-use crate::io::results::read_column;
+use crate::io::schema;
 use crate::sph::particles::State;
 use crate::stages::scene;
 use crate::study::Summary;
@@ -41,8 +42,8 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
     let c = src.config;
     let d = c.geometry.diameter;
     let set = read_profiles(src.average)?;
-    let front = read_column(src.analysis, "front_position")?;
-    let flagged = read_column(src.analysis, "after_reflection")?;
+    let front = read_column(src.analysis, schema::FRONT_POSITION.name)?;
+    let flagged = read_column(src.analysis, schema::AFTER_REFLECTION.name)?;
     // The snapshot shown: the last one no reflected wave has reached, else the last.
     let k = (0..set.times.len())
         .rev()
@@ -128,7 +129,6 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
     )?;
     written.push(stem);
     // x-t diagram: mixture pressure at every snapshot.
-    let n = set.x.len();
     let stem = dir.join("x_t");
     maps(
         &stem,
@@ -145,7 +145,6 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
             colour_label: "P (GPa)".into(),
         }],
     )?;
-    debug_assert_eq!(n, x.len());
     written.push(stem);
     if c.geometry.dims >= 2 {
         let stem = dir.join("slices");

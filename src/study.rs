@@ -1,13 +1,17 @@
 //! Studies: every run of an experiment through one cache, so runs share each stage
 //! whose key they share (a sweep over v0 computes one geometry and one relaxation), and
 //! a summary of the analysis results over the swept parameters, as CSV and NetCDF,
-//! read back from the cache alone (so `figures` redraws it computing nothing).
+//! read from the runs' analysis outputs (so `figures` redraws it from the cache,
+//! computing nothing).
 
 use crate::config::experiment::Experiment;
 use crate::engine::runner::{EngineError, RunOptions, StageReport};
-use crate::engine::store::{Lookup, Store};
-use crate::io::results::{Column, read_number, write_results};
+use crate::engine::store::Store;
+use crate::io::nc::global_attributes;
+use crate::io::results::{Column, write_results};
+use crate::io::schema::VarSpec;
 use crate::stages::registry;
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -82,43 +86,28 @@ fn plain(v: &serde_yaml::Value) -> String {
         .to_string()
 }
 
-/// The summary of `exp` from the cache; an error naming the first run whose analysis
-/// is not there.
-pub fn collect(exp: &Experiment, store: &Store) -> Result<Summary, String> {
+/// The summary of `exp` from the analysis outputs of its runs, in run order.
+pub fn collect(exp: &Experiment, analyses: &[PathBuf]) -> Result<Summary, String> {
     let mut rows = vec![];
-    for (k, r) in exp.runs.iter().enumerate() {
-        let pipeline = registry::pipeline(&r.config)?;
-        let keys = pipeline.keys().map_err(|e| e.to_string())?;
-        let missing = pipeline
-            .stages
-            .iter()
-            .zip(&keys)
-            .find(|(s, key)| !matches!(store.lookup(s.name(), key), Lookup::Valid(_)));
-        if let Some((s, key)) = missing {
-            return Err(format!(
-                "run {} ({}): stage {} ({key}) is not in the cache {}: run `mesoshock study {}` first",
-                k + 1,
-                describe(&r.values),
-                s.name(),
-                store.root().display(),
-                exp.file.display()
-            ));
-        }
-        let key = keys.last().expect("a pipeline has stages");
-        let Lookup::Valid(m) = store.lookup("analysis", key) else {
-            unreachable!("checked above")
+    for (r, analysis) in exp.runs.iter().zip(analyses) {
+        let attributes: HashMap<String, String> =
+            global_attributes(analysis)?.into_iter().collect();
+        let number = |name: &str| {
+            attributes
+                .get(name)
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(f64::NAN)
         };
-        let analysis = store.artifact_dir("analysis", key).join(m.output);
-        let number = |name: &str| read_number(&analysis, name).unwrap_or(f64::NAN);
-        let mut numbers = vec![];
-        for thr in &r.config.analysis.thresholds {
-            let name = format!("relaxation_length_D_{thr}");
-            numbers.push((name.clone(), number(&name)));
-        }
+        let mut names: Vec<String> = r
+            .config
+            .analysis
+            .thresholds
+            .iter()
+            .map(|thr| format!("relaxation_length_D_{thr}"))
+            .collect();
         for (stem, _) in COMPARED {
             for side in ["simulated", "exact"] {
-                let name = format!("{stem}_{side}");
-                numbers.push((name.clone(), number(&name)));
+                names.push(format!("{stem}_{side}"));
             }
         }
         for name in [
@@ -126,12 +115,18 @@ pub fn collect(exp: &Experiment, store: &Store) -> Result<Summary, String> {
             "reference_time",
             "reference_after_reflection",
         ] {
-            numbers.push((name.into(), number(name)));
+            names.push(name.into());
         }
         rows.push(Row {
             values: r.values.iter().map(|(_, v)| plain(v)).collect(),
-            analysis,
-            numbers,
+            analysis: analysis.clone(),
+            numbers: names
+                .into_iter()
+                .map(|n| {
+                    let v = number(&n);
+                    (n, v)
+                })
+                .collect(),
         });
     }
     Ok(Summary {
@@ -179,10 +174,11 @@ impl Summary {
             .chain(["analysis"])
             .collect();
         let _ = writeln!(out, "{}", header.join(","));
+        let values: Vec<Vec<f64>> = columns.iter().map(|c| self.column(c)).collect();
         for (k, r) in self.rows.iter().enumerate() {
             let mut cells: Vec<String> = r.values.clone();
-            cells.extend(columns.iter().map(|c| {
-                let v = self.column(c)[k];
+            cells.extend(values.iter().map(|column| {
+                let v = column[k];
                 if v.is_nan() {
                     String::new()
                 } else {
@@ -215,9 +211,11 @@ impl Summary {
         let columns: Vec<Column> = names
             .iter()
             .map(|(name, long_name, data)| Column {
-                name,
-                units: units_of(name),
-                long_name,
+                spec: VarSpec {
+                    name,
+                    units: units_of(name),
+                    long_name,
+                },
                 dims: &["run"],
                 data,
             })

@@ -126,9 +126,17 @@ fn bad(message: impl Into<String>) -> Failure {
 }
 
 /// The pipeline a file describes and its stage keys; any fault is bad input.
-fn load_pipeline(path: &std::path::Path) -> Result<(Pipeline, Vec<Key>), Failure> {
+fn load_pipeline(
+    path: &std::path::Path,
+) -> Result<(config::PipelineConfig, Pipeline, Vec<Key>), Failure> {
     let cfg = config::load(path).map_err(|e| bad(e.to_string()))?;
-    let p = registry::pipeline(&cfg).map_err(bad)?;
+    let (p, keys) = pipeline_of(&cfg)?;
+    Ok((cfg, p, keys))
+}
+
+/// The pipeline of a checked configuration and its stage keys; any fault is bad input.
+fn pipeline_of(cfg: &config::PipelineConfig) -> Result<(Pipeline, Vec<Key>), Failure> {
+    let p = registry::pipeline(cfg).map_err(bad)?;
     let keys = p.keys().map_err(|e| bad(e.to_string()))?;
     Ok((p, keys))
 }
@@ -165,7 +173,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             threads,
             dry_run,
         } => {
-            let (p, keys) = load_pipeline(&pipeline)?;
+            let (cfg, p, keys) = load_pipeline(&pipeline)?;
             if dry_run {
                 for (s, k) in p.stages.iter().zip(&keys) {
                     println!("{}: key {k}", s.name());
@@ -174,7 +182,6 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             }
             let store = open_store(&artifacts)?;
             let threads = pool(threads)?;
-            let analysis_requested = until.is_none() || until.as_deref() == Some("analysis");
             let options = RunOptions {
                 force,
                 until,
@@ -196,9 +203,8 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             if computed == 0 {
                 println!("nothing to compute: every stage came from the cache");
             }
-            if analysis_requested {
-                let cfg = config::load(&pipeline).map_err(|e| bad(e.to_string()))?;
-                study::draw_pipeline(&cfg, &store)
+            if reports.iter().any(|r| r.stage == "analysis") {
+                study::draw(&cfg, &study::Outputs::of(&reports), &store)
                     .map_err(|message| Failure { code: 1, message })?;
             }
             Ok(())
@@ -226,7 +232,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             artifacts,
             json,
         } => {
-            let (p, keys) = load_pipeline(&pipeline)?;
+            let (_, p, keys) = load_pipeline(&pipeline)?;
             let store = open_store(&artifacts)?;
             let mut rows = Vec::new();
             for (s, k) in p.stages.iter().zip(&keys) {
@@ -297,7 +303,7 @@ fn show(
             })?;
         (stage, Key(what.to_string()))
     } else {
-        let (p, keys) = load_pipeline(pipeline)?;
+        let (_, p, keys) = load_pipeline(pipeline)?;
         let k = p
             .stages
             .iter()
@@ -316,7 +322,7 @@ fn show(
         Lookup::Missing => return Err(bad(format!("{stage} {key}: not computed yet"))),
     };
     let output = store.artifact_dir(&stage, &key).join(&manifest.output);
-    let attrs = crate::io::netcdf::global_attributes(&output).map_err(bad)?;
+    let attrs = crate::io::nc::global_attributes(&output).map_err(bad)?;
     if json {
         let attrs: serde_json::Map<String, serde_json::Value> = attrs
             .into_iter()
@@ -359,8 +365,7 @@ fn gc(pipelines: &[PathBuf], artifacts: &std::path::Path, dry_run: bool) -> Resu
             vec![config::load(p).map_err(|e| bad(e.to_string()))?]
         };
         for c in &configs {
-            let pipeline = registry::pipeline(c).map_err(bad)?;
-            for k in pipeline.keys().map_err(|e| bad(e.to_string()))? {
+            for k in pipeline_of(c)?.1 {
                 keep.insert(k.0);
             }
         }

@@ -1,10 +1,11 @@
 //! `study` and `figures`: run an experiment's sweep through the cache and write its
 //! summary and plots; redraw a pipeline's or an experiment's figures from the cache.
 
-use super::{Failure, bad, open_store, pool};
-use crate::config::experiment::{is_experiment, load_experiment};
+use super::{Failure, bad, open_store, pipeline_of, pool};
+use crate::config::experiment::{Experiment, is_experiment, load_experiment};
 use crate::config::{self, PipelineConfig};
-use crate::engine::runner::RunOptions;
+use crate::engine::key::Key;
+use crate::engine::runner::{RunOptions, StageReport};
 use crate::engine::store::{Lookup, Store};
 use crate::report::{Sources, pipeline_figures, study_figures};
 use crate::stages::registry;
@@ -30,7 +31,7 @@ pub fn run_study(
     let exp = load_experiment(experiment).map_err(|e| bad(e.to_string()))?;
     if dry_run {
         for (k, r) in exp.runs.iter().enumerate() {
-            let (_, keys) = pipeline_keys(&r.config)?;
+            let (_, keys) = pipeline_of(&r.config)?;
             println!(
                 "run {}: {} (analysis {})",
                 k + 1,
@@ -46,38 +47,27 @@ pub fn run_study(
         threads,
         ..RunOptions::default()
     };
-    study::run(&exp, &store, &options, |line| eprintln!("{line}")).map_err(|e| Failure {
-        code: if e.stage.is_empty() { 2 } else { 1 },
-        message: e.to_string(),
-    })?;
-    for r in &exp.runs {
-        draw_pipeline(&r.config, &store).map_err(|m| Failure {
-            code: 1,
-            message: m,
+    let reports =
+        study::run(&exp, &store, &options, |line| eprintln!("{line}")).map_err(|e| Failure {
+            code: if e.stage.is_empty() { 2 } else { 1 },
+            message: e.to_string(),
         })?;
+    let mut analyses = vec![];
+    for (r, reports) in exp.runs.iter().zip(&reports) {
+        let outputs = Outputs::of(reports);
+        draw(&r.config, &outputs, &store).map_err(failed)?;
+        analyses.push(outputs.analysis);
     }
-    write_study(&exp, &store).map_err(|m| Failure {
-        code: 1,
-        message: m,
-    })
+    write_study(&exp, &analyses, &store).map_err(failed)
 }
 
-fn pipeline_keys(
-    c: &PipelineConfig,
-) -> Result<
-    (
-        crate::engine::runner::Pipeline,
-        Vec<crate::engine::key::Key>,
-    ),
-    Failure,
-> {
-    let p = registry::pipeline(c).map_err(bad)?;
-    let keys = p.keys().map_err(|e| bad(e.to_string()))?;
-    Ok((p, keys))
+/// A stage failure (exit code 1).
+fn failed(message: String) -> Failure {
+    Failure { code: 1, message }
 }
 
-fn write_study(exp: &crate::config::experiment::Experiment, store: &Store) -> Result<(), String> {
-    let summary = study::collect(exp, store)?;
+fn write_study(exp: &Experiment, analyses: &[PathBuf], store: &Store) -> Result<(), String> {
+    let summary = study::collect(exp, analyses)?;
     let dir = study_dir(store, &exp.file);
     summary.write(&dir, &exp.file)?;
     study_figures(&summary, &dir)?;
@@ -87,49 +77,79 @@ fn write_study(exp: &crate::config::experiment::Experiment, store: &Store) -> Re
     Ok(())
 }
 
-/// Draw one pipeline's figures from the cache into <artifacts>/figures/<analysis key>/;
-/// an error naming the first stage not in the cache.
-pub fn draw_pipeline(c: &PipelineConfig, store: &Store) -> Result<PathBuf, String> {
-    let p = registry::pipeline(c)?;
-    let keys = p.keys().map_err(|e| e.to_string())?;
-    let mut outputs = std::collections::HashMap::new();
-    for (s, k) in p.stages.iter().zip(&keys) {
-        match store.lookup(s.name(), k) {
-            Lookup::Valid(m) => {
-                outputs.insert(
-                    s.name().to_string(),
-                    store.artifact_dir(s.name(), k).join(m.output),
-                );
-            }
-            Lookup::Corrupt(why) => {
-                return Err(format!(
-                    "stage {} ({k}) is corrupt: {why}; run it again",
-                    s.name()
-                ));
-            }
-            Lookup::Missing => {
-                return Err(format!(
-                    "stage {} ({k}) is not in the cache {}: run the pipeline first",
-                    s.name(),
-                    store.root().display()
-                ));
-            }
+/// The outputs a pipeline's figures are drawn from, and the analysis key that names
+/// their folder.
+pub struct Outputs {
+    impact: PathBuf,
+    average: PathBuf,
+    analysis: PathBuf,
+    analysis_key: Key,
+}
+
+impl Outputs {
+    /// From the reports of a run that went through analysis.
+    pub fn of(reports: &[StageReport]) -> Self {
+        let get = |name: &str| {
+            reports
+                .iter()
+                .find(|r| r.stage == name)
+                .unwrap_or_else(|| panic!("a run through analysis reports {name}"))
+        };
+        Self {
+            impact: get("impact").output.clone(),
+            average: get("average").output.clone(),
+            analysis: get("analysis").output.clone(),
+            analysis_key: get("analysis").key.clone(),
         }
     }
-    let dir = store
-        .root()
-        .join("figures")
-        .join(&keys.last().expect("stages").0);
+
+    /// From the cache, checked; an error naming the first of the three stages missing.
+    fn cached(c: &PipelineConfig, store: &Store) -> Result<Self, String> {
+        let p = registry::pipeline(c)?;
+        let keys = p.keys().map_err(|e| e.to_string())?;
+        let get = |name: &str| -> Result<(PathBuf, Key), String> {
+            let k = p
+                .stages
+                .iter()
+                .position(|s| s.name() == name)
+                .map(|i| &keys[i])
+                .ok_or_else(|| format!("the pipeline has no stage {name}"))?;
+            match store.lookup(name, k) {
+                Lookup::Valid(m) => Ok((store.artifact_dir(name, k).join(m.output), k.clone())),
+                Lookup::Corrupt(why) => Err(format!(
+                    "stage {name} ({k}) is corrupt: {why}; run it again"
+                )),
+                Lookup::Missing => Err(format!(
+                    "stage {name} ({k}) is not in the cache {}: run the pipeline first",
+                    store.root().display()
+                )),
+            }
+        };
+        let (impact, _) = get("impact")?;
+        let (average, _) = get("average")?;
+        let (analysis, analysis_key) = get("analysis")?;
+        Ok(Self {
+            impact,
+            average,
+            analysis,
+            analysis_key,
+        })
+    }
+}
+
+/// Draw one pipeline's figures into <artifacts>/figures/<analysis key>/.
+pub fn draw(c: &PipelineConfig, outputs: &Outputs, store: &Store) -> Result<(), String> {
+    let dir = store.root().join("figures").join(&outputs.analysis_key.0);
     let src = Sources {
         config: c,
-        impact: &outputs["impact"],
-        average: &outputs["average"],
-        analysis: &outputs["analysis"],
+        impact: &outputs.impact,
+        average: &outputs.average,
+        analysis: &outputs.analysis,
     };
     for stem in pipeline_figures(&src, &dir)? {
         println!("figure: {}.png", stem.display());
     }
-    Ok(dir)
+    Ok(())
 }
 
 /// `mesoshock figures FILE`: a pipeline's figures, or every run's and the summary of an
@@ -138,18 +158,18 @@ pub fn figures(file: &Path, artifacts: &Path) -> Result<(), Failure> {
     let text = std::fs::read_to_string(file)
         .map_err(|e| bad(format!("{}: cannot read: {e}", file.display())))?;
     let store = open_store(artifacts)?;
-    let missing = |m: String| Failure {
-        code: 1,
-        message: m,
-    };
     if is_experiment(&text) {
         let exp = load_experiment(file).map_err(|e| bad(e.to_string()))?;
+        let mut analyses = vec![];
         for r in &exp.runs {
-            draw_pipeline(&r.config, &store).map_err(missing)?;
+            let outputs = Outputs::cached(&r.config, &store).map_err(failed)?;
+            draw(&r.config, &outputs, &store).map_err(failed)?;
+            analyses.push(outputs.analysis);
         }
-        write_study(&exp, &store).map_err(missing)
+        write_study(&exp, &analyses, &store).map_err(failed)
     } else {
         let c = config::load(file).map_err(|e| bad(e.to_string()))?;
-        draw_pipeline(&c, &store).map(|_| ()).map_err(missing)
+        let outputs = Outputs::cached(&c, &store).map_err(failed)?;
+        draw(&c, &outputs, &store).map_err(failed)
     }
 }

@@ -80,6 +80,11 @@ fn error(file: &Path, text: &str, section: &str, key: &str, message: String) -> 
     }
 }
 
+/// The value at dotted `path` of `v`; None if some part is not there.
+fn at<'a>(v: &'a Value, path: &str) -> Option<&'a Value> {
+    path.split('.').try_fold(v, |v, part| v.get(part))
+}
+
 /// The value at dotted `path` of `v`, mutably; None if some part is not there.
 fn slot<'a>(v: &'a mut Value, path: &str) -> Option<&'a mut Value> {
     path.split('.').try_fold(v, |v, part| v.get_mut(part))
@@ -87,33 +92,14 @@ fn slot<'a>(v: &'a mut Value, path: &str) -> Option<&'a mut Value> {
 
 /// Read and expand an experiment file.
 pub fn load_experiment(path: &Path) -> Result<Experiment, ConfigError> {
-    let whole = |message: String| ConfigError {
-        file: path.to_path_buf(),
-        line: None,
-        column: None,
-        field: String::new(),
-        message,
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| whole(format!("cannot read: {e}")))?;
-    let file: ExperimentFile = serde_yaml::from_str(&text).map_err(|e| {
-        let loc = e.location();
-        ConfigError {
-            file: path.to_path_buf(),
-            line: loc.as_ref().map(|l| l.line()),
-            column: loc.as_ref().map(|l| l.column()),
-            field: String::new(),
-            message: e
-                .to_string()
-                .split(" at line ")
-                .next()
-                .unwrap_or("")
-                .to_string(),
-        }
-    })?;
+    let text = super::read(path)?;
+    let file: ExperimentFile =
+        serde_yaml::from_str(&text).map_err(|e| super::yaml_error(path, e))?;
     let base = path.parent().unwrap_or(Path::new(".")).join(&file.base);
     let base_config = super::load(&base)?;
     // The full parameter tree, defaults filled in: every sweepable path is a leaf of it.
-    let tree = serde_yaml::to_value(&base_config).map_err(|e| whole(e.to_string()))?;
+    let tree =
+        serde_yaml::to_value(&base_config).map_err(|e| ConfigError::whole(path, e.to_string()))?;
     let key_of = |section: &str, k: &Value| -> Result<String, ConfigError> {
         let name = k
             .as_str()
@@ -127,8 +113,7 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, ConfigError> {
                 )
             })?
             .to_string();
-        let mut probe = tree.clone();
-        match slot(&mut probe, &name) {
+        match at(&tree, &name) {
             Some(v) if !v.is_mapping() => Ok(name),
             Some(_) => Err(error(
                 path,

@@ -48,37 +48,51 @@ impl fmt::Display for ConfigError {
 
 impl std::error::Error for ConfigError {}
 
+impl ConfigError {
+    /// An error about a whole file (no line or field).
+    pub fn whole(file: &Path, message: String) -> Self {
+        Self {
+            file: file.to_path_buf(),
+            line: None,
+            column: None,
+            field: String::new(),
+            message,
+        }
+    }
+}
+
+/// The text of a configuration file.
+fn read(path: &Path) -> Result<String, ConfigError> {
+    std::fs::read_to_string(path).map_err(|e| ConfigError::whole(path, format!("cannot read: {e}")))
+}
+
+/// A serde_yaml error of file `path`, located: line, column and the field it names.
+fn yaml_error(path: &Path, e: serde_yaml::Error) -> ConfigError {
+    let loc = e.location();
+    let full = e.to_string();
+    // serde_yaml writes "path: message at line L column C".
+    let body = full.split(" at line ").next().unwrap_or(&full).to_string();
+    let (field, message) = match body.split_once(": ") {
+        Some((f, m)) if !f.contains(' ') => (f.to_string(), m.to_string()),
+        _ => (String::new(), body),
+    };
+    ConfigError {
+        file: path.to_path_buf(),
+        line: loc.as_ref().map(|l| l.line()),
+        column: loc.as_ref().map(|l| l.column()),
+        field,
+        message,
+    }
+}
+
 /// Read and check a pipeline file.
 pub fn load(path: &Path) -> Result<PipelineConfig, ConfigError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ConfigError {
-        file: path.to_path_buf(),
-        line: None,
-        column: None,
-        field: String::new(),
-        message: format!("cannot read: {e}"),
-    })?;
-    parse(&text, path)
+    parse(&read(path)?, path)
 }
 
 /// Parse and check pipeline text (`path` names it in errors).
 pub fn parse(text: &str, path: &Path) -> Result<PipelineConfig, ConfigError> {
-    let config: PipelineConfig = serde_yaml::from_str(text).map_err(|e| {
-        let loc = e.location();
-        let full = e.to_string();
-        // serde_yaml writes "path: message at line L column C".
-        let body = full.split(" at line ").next().unwrap_or(&full).to_string();
-        let (field, message) = match body.split_once(": ") {
-            Some((f, m)) if !f.contains(' ') => (f.to_string(), m.to_string()),
-            _ => (String::new(), body),
-        };
-        ConfigError {
-            file: path.to_path_buf(),
-            line: loc.as_ref().map(|l| l.line()),
-            column: loc.as_ref().map(|l| l.column()),
-            field,
-            message,
-        }
-    })?;
+    let config: PipelineConfig = serde_yaml::from_str(text).map_err(|e| yaml_error(path, e))?;
     validate::check(&config).map_err(|(field, message)| {
         let line = locate::line_of(text, &field);
         ConfigError {

@@ -2,6 +2,8 @@
 //! throughout. Fields that never change a stage's output (checkpoint interval) are
 //! skipped when a section is serialised for its cache key.
 
+use crate::physics::eos::GruneisenForm;
+use crate::physics::material::Material;
 use serde::{Deserialize, Serialize};
 
 /// The whole pipeline file.
@@ -43,6 +45,27 @@ pub struct MaterialSpec {
     /// Grueneisen form: gamma_rho (the seed's) or gamma_rho0.
     #[serde(default)]
     pub form: GruneisenFormName,
+}
+
+impl MaterialSpec {
+    /// The material these parameters describe.
+    pub fn material(&self) -> Material {
+        let form = match self.form {
+            GruneisenFormName::GammaRho => GruneisenForm::GammaRho,
+            GruneisenFormName::GammaRho0 => GruneisenForm::GammaRho0,
+        };
+        Material::mie_gruneisen(&self.name, self.rho0, self.c, self.s, self.gamma, form)
+    }
+}
+
+/// Resolve a material name against the presets, then the file's own definitions.
+pub fn resolve(name: &str, custom: &[MaterialSpec]) -> Option<Material> {
+    Material::preset(name).or_else(|| {
+        custom
+            .iter()
+            .find(|m| m.name == name)
+            .map(MaterialSpec::material)
+    })
 }
 
 /// The Grueneisen form by name.

@@ -1,7 +1,8 @@
 //! The physical checks serde cannot make. Each returns the dotted field and the reason.
 
-use super::params::PipelineConfig;
+use super::params::{PipelineConfig, resolve};
 use crate::physics::material::Material;
+use crate::physics::mixture::contact_time;
 
 /// Jamming limits of random sequential addition (Renyi's parking constant in 1D; disks
 /// and spheres from Torquato & Uche, Phys. Rev. E 74 (2006) 061308, and Zhang &
@@ -153,9 +154,10 @@ pub fn check(c: &PipelineConfig) -> Result<(), Problem> {
         );
     }
     // Times relative to the contact are shifted by the moment the wall shock reaches
-    // the suspension: L_f / Us with Us = c + s v0 of the fluid's Hugoniot.
+    // the suspension (as the impact stage shifts them).
     let shift = if i.snapshots_from_contact {
-        fluid_hugoniot(c).map(|(c0, s)| c.geometry.fluid_length / (c0 + s * i.v0))
+        resolve(&c.geometry.fluid, &c.materials)
+            .and_then(|fluid| contact_time(&fluid, i.v0, c.geometry.fluid_length).ok())
     } else {
         Some(0.0)
     };
@@ -208,19 +210,4 @@ pub fn check(c: &PipelineConfig) -> Result<(), Problem> {
         }
     }
     Ok(())
-}
-
-/// Hugoniot intercept and slope (c, s) of the configuration's fluid, if it is a
-/// Mie-Grueneisen preset or defined in the file.
-fn fluid_hugoniot(c: &PipelineConfig) -> Option<(f64, f64)> {
-    let name = &c.geometry.fluid;
-    match Material::preset(name).map(|m| m.eos) {
-        Some(crate::physics::eos::Eos::MieGruneisen(mg)) => Some((mg.c0, mg.s)),
-        Some(_) => None,
-        None => c
-            .materials
-            .iter()
-            .find(|m| &m.name == name)
-            .map(|m| (m.c, m.s)),
-    }
 }

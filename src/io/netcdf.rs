@@ -4,40 +4,21 @@
 //! caller's global attributes (program version, stage, key, parameters as YAML).
 //! float64 throughout, so a state read back is the state written, bit for bit.
 
+use super::nc::{create, fail, open, put, read_column, values};
 use super::schema::{self, VarSpec};
 use crate::sph::Vector;
 use crate::sph::particles::{Particles, State};
 use std::path::Path;
-
-fn nc(path: &Path, what: &str, e: netcdf::Error) -> String {
-    format!("{}: {what}: {e}", path.display())
-}
-
-fn add_var<'f, T: netcdf::NcTypeDescriptor>(
-    f: &'f mut netcdf::FileMut,
-    path: &Path,
-    spec: &VarSpec,
-    dims: &[&str],
-) -> Result<netcdf::VariableMut<'f>, String> {
-    let mut v = f
-        .add_variable::<T>(spec.name, dims)
-        .map_err(|e| nc(path, spec.name, e))?;
-    v.put_attribute("units", spec.units)
-        .map_err(|e| nc(path, spec.name, e))?;
-    v.put_attribute("long_name", spec.long_name)
-        .map_err(|e| nc(path, spec.name, e))?;
-    Ok(v)
-}
 
 fn write_tables(f: &mut netcdf::FileMut, path: &Path, tables: &[Table]) -> Result<(), String> {
     for t in tables {
         let (col_dim, cols) = t.col_dim;
         if f.dimension(col_dim).is_none() {
             f.add_dimension(col_dim, cols)
-                .map_err(|e| nc(path, col_dim, e))?;
+                .map_err(|e| fail(path, col_dim, e))?;
         }
         f.add_dimension(t.row_dim, t.data.len() / cols.max(1))
-            .map_err(|e| nc(path, t.row_dim, e))?;
+            .map_err(|e| fail(path, t.row_dim, e))?;
         put(f, path, &t.spec, &[t.row_dim, col_dim], t.data)?;
     }
     Ok(())
@@ -47,7 +28,7 @@ fn write_tables(f: &mut netcdf::FileMut, path: &Path, tables: &[Table]) -> Resul
 #[derive(Clone, Debug)]
 pub struct Table<'a> {
     /// Name, units, long name.
-    pub spec: VarSpec,
+    pub spec: VarSpec<'a>,
     /// Row dimension name (e.g. "inclusion").
     pub row_dim: &'a str,
     /// Column dimension name ("dim" for D-vectors) and its length.
@@ -76,32 +57,18 @@ fn create_particle_file(
     n: usize,
     dim: usize,
 ) -> Result<netcdf::FileMut, String> {
-    let mut f = netcdf::create(path).map_err(|e| nc(path, "create", e))?;
-    f.add_attribute("Conventions", "CF-1.8")
-        .map_err(|e| nc(path, "Conventions", e))?;
+    // Attribute order as ever (it is part of the bytes): convention, materials, globals.
+    let mut f = create(path, &[])?;
     f.add_attribute("materials", materials.join(","))
-        .map_err(|e| nc(path, "materials", e))?;
+        .map_err(|e| fail(path, "materials", e))?;
     for (k, v) in globals {
-        f.add_attribute(k, *v).map_err(|e| nc(path, k, e))?;
+        f.add_attribute(k, *v).map_err(|e| fail(path, k, e))?;
     }
     f.add_dimension("particle", n)
-        .map_err(|e| nc(path, "particle", e))?;
+        .map_err(|e| fail(path, "particle", e))?;
     f.add_dimension("dim", dim)
-        .map_err(|e| nc(path, "dim", e))?;
+        .map_err(|e| fail(path, "dim", e))?;
     Ok(f)
-}
-
-/// Add variable `spec` on `dims` and fill it with `data`.
-fn put<T: netcdf::NcTypeDescriptor>(
-    f: &mut netcdf::FileMut,
-    path: &Path,
-    spec: &VarSpec,
-    dims: &[&str],
-    data: &[T],
-) -> Result<(), String> {
-    add_var::<T>(f, path, spec, dims)?
-        .put_values(data, ..)
-        .map_err(|e| nc(path, spec.name, e))
 }
 
 /// D-vectors as one row-major run of f64.
@@ -120,7 +87,7 @@ pub fn write_state_with<const D: usize>(
     let p = &state.particles;
     let mut f = create_particle_file(path, materials, globals, p.len(), D)?;
     f.add_attribute("step", state.step as i64)
-        .map_err(|e| nc(path, "step", e))?;
+        .map_err(|e| fail(path, "step", e))?;
     let vector_dims = ["particle", "dim"];
     put(&mut f, path, &schema::TIME, &[], &[state.t])?;
     put(
@@ -158,7 +125,7 @@ pub fn write_snapshots<const D: usize>(
         .ok_or_else(|| format!("{}: no snapshot to write", path.display()))?;
     let mut f = create_particle_file(path, materials, globals, first.particles.len(), D)?;
     f.add_dimension("snapshot", snapshots.len())
-        .map_err(|e| nc(path, "snapshot", e))?;
+        .map_err(|e| fail(path, "snapshot", e))?;
     let times: Vec<f64> = snapshots.iter().map(|s| s.t).collect();
     put(&mut f, path, &schema::SNAPSHOT_TIME, &["snapshot"], &times)?;
     let vectors = |get: fn(&Particles<D>) -> &Vec<Vector<D>>| -> Vec<f64> {
@@ -219,67 +186,66 @@ pub fn write_snapshots<const D: usize>(
     write_tables(&mut f, path, tables)
 }
 
-/// The global attributes of a file as (name, text) pairs, numbers printed.
-pub fn global_attributes(path: &Path) -> Result<Vec<(String, String)>, String> {
-    let f = netcdf::open(path).map_err(|e| nc(path, "open", e))?;
-    let mut out = vec![];
-    for a in f.attributes() {
-        let text = match a.value().map_err(|e| nc(path, a.name(), e))? {
-            netcdf::AttributeValue::Str(s) => s,
-            netcdf::AttributeValue::Longlong(v) => v.to_string(),
-            netcdf::AttributeValue::Int(v) => v.to_string(),
-            netcdf::AttributeValue::Double(v) => v.to_string(),
-            other => format!("{other:?}"),
-        };
-        out.push((a.name().to_string(), text));
-    }
-    Ok(out)
-}
-
-/// Read a table written by [`write_state_with`], row-major.
-pub fn read_table(path: &Path, spec: &VarSpec) -> Result<Vec<f64>, String> {
-    let f = netcdf::open(path).map_err(|e| nc(path, "open", e))?;
-    f.variable(spec.name)
-        .ok_or_else(|| format!("{}: no variable '{}'", path.display(), spec.name))?
-        .get_values::<f64, _>(..)
-        .map_err(|e| nc(path, spec.name, e))
-}
-
-/// Read a state written by [`write_state`]; the file's `dim` must equal D.
-pub fn read_state<const D: usize>(path: &Path) -> Result<State<D>, String> {
-    let f = netcdf::open(path).map_err(|e| nc(path, "open", e))?;
-    let dim = f
-        .dimension("dim")
-        .ok_or_else(|| format!("{}: no dimension 'dim'", path.display()))?
-        .len();
+/// The particles of an open particle file: the whole state (`snapshot` None) or
+/// snapshot k of a snapshot file; its `dim` must equal D.
+fn read_particles<const D: usize>(
+    f: &netcdf::File,
+    path: &Path,
+    snapshot: Option<usize>,
+) -> Result<Particles<D>, String> {
+    let len = |name: &str| {
+        f.dimension(name)
+            .map(|d| d.len())
+            .ok_or_else(|| format!("{}: no dimension '{name}'", path.display()))
+    };
+    let dim = len("dim")?;
     if dim != D {
         return Err(format!("{}: a {dim}D state, expected {D}D", path.display()));
     }
-    let get = |spec: &VarSpec| -> Result<Vec<f64>, String> {
-        f.variable(spec.name)
-            .ok_or_else(|| format!("{}: no variable '{}'", path.display(), spec.name))?
-            .get_values::<f64, _>(..)
-            .map_err(|e| nc(path, spec.name, e))
+    if let Some(k) = snapshot {
+        let count = len("snapshot")?;
+        if k >= count {
+            return Err(format!(
+                "{}: snapshot {k} asked, the file has {count}",
+                path.display()
+            ));
+        }
+    }
+    // Fields that change over time: the whole variable, or snapshot k's slice of it.
+    let moving = |spec: &VarSpec| -> Result<Vec<f64>, String> {
+        let Some(k) = snapshot else {
+            return values(f, path, spec.name);
+        };
+        let v = f
+            .variable(spec.name)
+            .ok_or_else(|| format!("{}: no variable '{}'", path.display(), spec.name))?;
+        if v.dimensions().len() == 3 {
+            v.get_values::<f64, _>((k, .., ..))
+        } else {
+            v.get_values::<f64, _>((k, ..))
+        }
+        .map_err(|e| fail(path, spec.name, e))
     };
     let vectors = |flat: Vec<f64>| -> Vec<Vector<D>> {
         flat.chunks_exact(D)
             .map(Vector::<D>::from_column_slice)
             .collect()
     };
-    let material = f
-        .variable(schema::MATERIAL.name)
-        .ok_or_else(|| format!("{}: no variable 'material'", path.display()))?
-        .get_values::<u8, _>(..)
-        .map_err(|e| nc(path, "material", e))?;
-    let particles = Particles {
-        x: vectors(get(&schema::POSITION)?),
-        v: vectors(get(&schema::VELOCITY)?),
-        m: get(&schema::MASS)?,
-        rho: get(&schema::DENSITY)?,
-        e_tot: get(&schema::TOTAL_ENERGY)?,
-        material,
-    };
-    let t = get(&schema::TIME)?
+    Ok(Particles {
+        x: vectors(moving(&schema::POSITION)?),
+        v: vectors(moving(&schema::VELOCITY)?),
+        m: values(f, path, schema::MASS.name)?,
+        rho: moving(&schema::DENSITY)?,
+        e_tot: moving(&schema::TOTAL_ENERGY)?,
+        material: values(f, path, schema::MATERIAL.name)?,
+    })
+}
+
+/// Read a state written by [`write_state`]; the file's `dim` must equal D.
+pub fn read_state<const D: usize>(path: &Path) -> Result<State<D>, String> {
+    let f = open(path)?;
+    let particles = read_particles(&f, path, None)?;
+    let t = values::<f64>(&f, path, schema::TIME.name)?
         .first()
         .copied()
         .ok_or_else(|| format!("{}: empty time", path.display()))?;
@@ -290,65 +256,17 @@ pub fn read_state<const D: usize>(path: &Path) -> Result<State<D>, String> {
     Ok(State { particles, t, step })
 }
 
-/// The number of snapshots in a file written by [`write_snapshots`], and their times.
+/// The times of the snapshots in a file written by [`write_snapshots`].
 pub fn snapshot_times(path: &Path) -> Result<Vec<f64>, String> {
-    read_table(path, &schema::SNAPSHOT_TIME)
+    read_column(path, schema::SNAPSHOT_TIME.name)
 }
 
 /// Snapshot `k` of a file written by [`write_snapshots`], as a state (step 0: the
 /// snapshot file keeps times, not step numbers).
 pub fn read_snapshot<const D: usize>(path: &Path, k: usize) -> Result<State<D>, String> {
-    let f = netcdf::open(path).map_err(|e| nc(path, "open", e))?;
-    let len = |name: &str| {
-        f.dimension(name)
-            .map(|d| d.len())
-            .ok_or_else(|| format!("{}: no dimension '{name}'", path.display()))
-    };
-    let (dim, count) = (len("dim")?, len("snapshot")?);
-    if dim != D {
-        return Err(format!("{}: a {dim}D file, expected {D}D", path.display()));
-    }
-    if k >= count {
-        return Err(format!(
-            "{}: snapshot {k} asked, the file has {count}",
-            path.display()
-        ));
-    }
-    let var = |name: &str| {
-        f.variable(name)
-            .ok_or_else(|| format!("{}: no variable '{name}'", path.display()))
-    };
-    let at = |spec: &VarSpec| -> Result<Vec<f64>, String> {
-        let v = var(spec.name)?;
-        if v.dimensions().len() == 3 {
-            v.get_values::<f64, _>((k, .., ..))
-        } else {
-            v.get_values::<f64, _>((k, ..))
-        }
-        .map_err(|e| nc(path, spec.name, e))
-    };
-    let whole = |spec: &VarSpec| -> Result<Vec<f64>, String> {
-        var(spec.name)?
-            .get_values::<f64, _>(..)
-            .map_err(|e| nc(path, spec.name, e))
-    };
-    let vectors = |flat: Vec<f64>| -> Vec<Vector<D>> {
-        flat.chunks_exact(D)
-            .map(Vector::<D>::from_column_slice)
-            .collect()
-    };
-    let material = var(schema::MATERIAL.name)?
-        .get_values::<u8, _>(..)
-        .map_err(|e| nc(path, "material", e))?;
-    let particles = Particles {
-        x: vectors(at(&schema::POSITION)?),
-        v: vectors(at(&schema::VELOCITY)?),
-        m: whole(&schema::MASS)?,
-        rho: at(&schema::DENSITY)?,
-        e_tot: at(&schema::TOTAL_ENERGY)?,
-        material,
-    };
-    let t = whole(&schema::SNAPSHOT_TIME)?[k];
+    let f = open(path)?;
+    let particles = read_particles(&f, path, Some(k))?;
+    let t = values::<f64>(&f, path, schema::SNAPSHOT_TIME.name)?[k];
     Ok(State {
         particles,
         t,

@@ -2,7 +2,9 @@
 //! (snapshot, x), the snapshot times and the bin centres, with the caller's global
 //! attributes. float64, no time stamps, so equal inputs give byte-equal files.
 
-use super::schema::{self, VarSpec};
+use super::nc::{open, values};
+use super::results::{Column, write_results};
+use super::schema;
 use std::path::Path;
 
 /// Profiles at a set of times on one set of bins.
@@ -28,72 +30,49 @@ impl ProfileSet {
     }
 }
 
-fn nc(path: &Path, what: &str, e: netcdf::Error) -> String {
-    format!("{}: {what}: {e}", path.display())
-}
-
-fn put(
-    f: &mut netcdf::FileMut,
-    path: &Path,
-    spec: &VarSpec,
-    dims: &[&str],
-    data: &[f64],
-) -> Result<(), String> {
-    let mut v = f
-        .add_variable::<f64>(spec.name, dims)
-        .map_err(|e| nc(path, spec.name, e))?;
-    v.put_attribute("units", spec.units)
-        .map_err(|e| nc(path, spec.name, e))?;
-    v.put_attribute("long_name", spec.long_name)
-        .map_err(|e| nc(path, spec.name, e))?;
-    v.put_values(data, ..).map_err(|e| nc(path, spec.name, e))
-}
-
 /// Write `set` to `path` with the global attributes `globals`.
 pub fn write_profiles(
     path: &Path,
     set: &ProfileSet,
     globals: &[(&str, &str)],
 ) -> Result<(), String> {
-    let mut f = netcdf::create(path).map_err(|e| nc(path, "create", e))?;
-    f.add_attribute("Conventions", "CF-1.8")
-        .map_err(|e| nc(path, "Conventions", e))?;
-    for (k, v) in globals {
-        f.add_attribute(k, *v).map_err(|e| nc(path, k, e))?;
-    }
-    f.add_dimension("snapshot", set.times.len())
-        .map_err(|e| nc(path, "snapshot", e))?;
-    f.add_dimension("x", set.x.len())
-        .map_err(|e| nc(path, "x", e))?;
-    put(
-        &mut f,
-        path,
-        &schema::SNAPSHOT_TIME,
-        &["snapshot"],
-        &set.times,
-    )?;
-    put(&mut f, path, &schema::BIN_CENTRE, &["x"], &set.x)?;
+    let mut columns = vec![
+        Column {
+            spec: schema::SNAPSHOT_TIME,
+            dims: &["snapshot"],
+            data: &set.times,
+        },
+        Column {
+            spec: schema::BIN_CENTRE,
+            dims: &["x"],
+            data: &set.x,
+        },
+    ];
     for (spec, data) in schema::PROFILE_VARS.iter().zip(&set.fields) {
-        put(&mut f, path, spec, &["snapshot", "x"], data)?;
+        columns.push(Column {
+            spec: *spec,
+            dims: &["snapshot", "x"],
+            data,
+        });
     }
-    Ok(())
+    write_results(
+        path,
+        &[("snapshot", set.times.len()), ("x", set.x.len())],
+        globals,
+        &[],
+        &columns,
+    )
 }
 
 /// Read what [`write_profiles`] wrote.
 pub fn read_profiles(path: &Path) -> Result<ProfileSet, String> {
-    let f = netcdf::open(path).map_err(|e| nc(path, "open", e))?;
-    let get = |spec: &VarSpec| -> Result<Vec<f64>, String> {
-        f.variable(spec.name)
-            .ok_or_else(|| format!("{}: no variable '{}'", path.display(), spec.name))?
-            .get_values::<f64, _>(..)
-            .map_err(|e| nc(path, spec.name, e))
-    };
+    let f = open(path)?;
     Ok(ProfileSet {
-        times: get(&schema::SNAPSHOT_TIME)?,
-        x: get(&schema::BIN_CENTRE)?,
+        times: values(&f, path, schema::SNAPSHOT_TIME.name)?,
+        x: values(&f, path, schema::BIN_CENTRE.name)?,
         fields: schema::PROFILE_VARS
             .iter()
-            .map(get)
+            .map(|spec| values(&f, path, spec.name))
             .collect::<Result<_, _>>()?,
     })
 }

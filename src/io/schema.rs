@@ -3,84 +3,85 @@
 
 /// One variable of a particle file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct VarSpec {
+pub struct VarSpec<'a> {
     /// NetCDF variable name.
-    pub name: &'static str,
+    pub name: &'a str,
     /// CF units string.
-    pub units: &'static str,
+    pub units: &'a str,
     /// CF long_name.
-    pub long_name: &'static str,
+    pub long_name: &'a str,
 }
 
 /// Position, one column per axis (dimension `dim`).
-pub const POSITION: VarSpec = VarSpec {
+pub const POSITION: VarSpec<'static> = VarSpec {
     name: "position",
     units: "m",
     long_name: "particle position",
 };
 /// Velocity, one column per axis.
-pub const VELOCITY: VarSpec = VarSpec {
+pub const VELOCITY: VarSpec<'static> = VarSpec {
     name: "velocity",
     units: "m s-1",
     long_name: "particle velocity",
 };
 /// Mass (per unit area in 1D, per unit length in 2D).
-pub const MASS: VarSpec = VarSpec {
+pub const MASS: VarSpec<'static> = VarSpec {
     name: "mass",
     units: "kg",
     long_name: "particle mass (kg m-2 in 1D, kg m-1 in 2D)",
 };
 /// Density.
-pub const DENSITY: VarSpec = VarSpec {
+pub const DENSITY: VarSpec<'static> = VarSpec {
     name: "density",
     units: "kg m-3",
     long_name: "density from the continuity equation",
 };
 /// Total specific energy.
-pub const TOTAL_ENERGY: VarSpec = VarSpec {
+pub const TOTAL_ENERGY: VarSpec<'static> = VarSpec {
     name: "total_specific_energy",
     units: "J kg-1",
     long_name: "specific internal plus kinetic energy",
 };
 /// Material id (index into the file's `materials` attribute).
-pub const MATERIAL: VarSpec = VarSpec {
+pub const MATERIAL: VarSpec<'static> = VarSpec {
     name: "material",
     units: "1",
     long_name: "material index into the global attribute materials",
 };
 /// Simulated time of the state.
-pub const TIME: VarSpec = VarSpec {
+pub const TIME: VarSpec<'static> = VarSpec {
     name: "time",
     units: "s",
     long_name: "simulated time",
 };
 
 /// Centres of the inclusions (spheres, cylinders or layers).
-pub const INCLUSION_CENTRES: VarSpec = VarSpec {
+pub const INCLUSION_CENTRES: VarSpec<'static> = VarSpec {
     name: "inclusion_centre",
     units: "m",
     long_name: "centre of each metal inclusion",
 };
 
 /// Every particle variable, in file order.
-pub const PARTICLE_VARS: [VarSpec; 6] = [POSITION, VELOCITY, MASS, DENSITY, TOTAL_ENERGY, MATERIAL];
+pub const PARTICLE_VARS: [VarSpec<'static>; 6] =
+    [POSITION, VELOCITY, MASS, DENSITY, TOTAL_ENERGY, MATERIAL];
 
 /// Per-step history of the impact (columns named in its long_name).
-pub const HISTORY: VarSpec = VarSpec {
+pub const HISTORY: VarSpec<'static> = VarSpec {
     name: "history",
     units: "mixed (see long_name)",
     long_name: "per step: t (s), dt (s), wall force x low and high (N per m^(3-D)), wall work low and high (J per m^(3-D)), total energy (J per m^(3-D)), total x momentum (kg m s-1 per m^(3-D))",
 };
 
 /// Snapshot times.
-pub const SNAPSHOT_TIME: VarSpec = VarSpec {
+pub const SNAPSHOT_TIME: VarSpec<'static> = VarSpec {
     name: "snapshot_time",
     units: "s",
     long_name: "simulated time of each snapshot",
 };
 
 /// Centre of each averaging bin along x.
-pub const BIN_CENTRE: VarSpec = VarSpec {
+pub const BIN_CENTRE: VarSpec<'static> = VarSpec {
     name: "x",
     units: "m",
     long_name: "centre of the averaging bin along x",
@@ -88,7 +89,7 @@ pub const BIN_CENTRE: VarSpec = VarSpec {
 
 /// The section-averaged profiles, on (snapshot, x), in the order
 /// [`crate::stages::average`] computes them. NaN where a bin holds none of the phase.
-pub const PROFILE_VARS: [VarSpec; 11] = [
+pub const PROFILE_VARS: [VarSpec<'static>; 11] = [
     VarSpec {
         name: "pressure_fluid",
         units: "Pa",
@@ -145,3 +146,52 @@ pub const PROFILE_VARS: [VarSpec; 11] = [
         long_name: "volume fraction of the metal phase",
     },
 ];
+
+/// Analysis: slip threshold as a fraction of v0.
+pub const THRESHOLD: VarSpec<'static> = VarSpec {
+    name: "threshold",
+    units: "1",
+    long_name: "slip threshold as a fraction of v0",
+};
+
+/// Analysis: shock front position (mixture velocity halfway between the states ahead and behind).
+pub const FRONT_POSITION: VarSpec<'static> = VarSpec {
+    name: "front_position",
+    units: "m",
+    long_name: "shock front position (mixture velocity halfway between the states ahead and behind)",
+};
+
+/// Analysis: shock front position from the Hugoniots.
+pub const FRONT_POSITION_EXACT: VarSpec<'static> = VarSpec {
+    name: "front_position_exact",
+    units: "m",
+    long_name: "shock front position from the Hugoniots",
+};
+
+/// Analysis: distance behind the front over which |u_f - u_M| exceeds threshold * v0, in D.
+pub const RELAXATION_LENGTH: VarSpec<'static> = VarSpec {
+    name: "relaxation_length",
+    units: "1",
+    long_name: "distance behind the front over which |u_f - u_M| exceeds threshold * v0, in D",
+};
+
+/// Analysis: 1 where a wave reflected from a wall may have reached the front or the zone behind it.
+pub const AFTER_REFLECTION: VarSpec<'static> = VarSpec {
+    name: "after_reflection",
+    units: "1",
+    long_name: "1 where a wave reflected from a wall may have reached the front or the zone behind it",
+};
+
+/// Analysis: mean aspect ratio of the inclusions behind the front (thickness ratio in 1D).
+pub const ASPECT_RATIO_BEHIND: VarSpec<'static> = VarSpec {
+    name: "aspect_ratio_behind",
+    units: "1",
+    long_name: "mean aspect ratio of the inclusions behind the front (thickness ratio in 1D)",
+};
+
+/// Analysis: mean aspect ratio of the inclusions ahead of the front.
+pub const ASPECT_RATIO_AHEAD: VarSpec<'static> = VarSpec {
+    name: "aspect_ratio_ahead",
+    units: "1",
+    long_name: "mean aspect ratio of the inclusions ahead of the front",
+};

@@ -6,6 +6,7 @@
 
 use super::eos::Eos;
 use super::material::Material;
+use super::roots::bisect;
 
 /// The state behind a steady shock, in the frame of the unshocked material.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -88,18 +89,9 @@ pub fn impedance_match(
     let p_left = |u: f64| shock_from_reference(left, u_left - u).map(|s| s.p);
     let p_right = |u: f64| shock_from_reference(right, u - u_right).map(|s| s.p);
     // p_right - p_left increases in u; bisect on [u_right, u_left] to machine precision.
-    let (mut lo, mut hi) = (u_right, u_left);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if p_right(mid)? - p_left(mid)? > 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
+    let (lo, hi) = bisect(u_right, u_left, |u| {
+        Ok::<_, String>(p_right(u)? - p_left(u)? <= 0.0)
+    })?;
     let u = 0.5 * (lo + hi);
     Ok((u, p_right(u)?))
 }

@@ -23,9 +23,10 @@
 //! but the EOS limits (the Hugoniot singularity of Mie-Grueneisen) can never make it
 //! diverge, and the answers are reference values, so round-off is all they may differ by.
 
-use super::eos::{Eos, EosLimit, GruneisenForm};
+use super::eos::{Eos, EosLimit, EosState, GruneisenForm};
 use super::hugoniot::{ShockState, wall_reflection};
 use super::material::Material;
+use super::roots::bisect;
 
 /// Most doublings (or halvings) of a bracket before a root find gives up.
 const MAX_BRACKET_STEPS: usize = 200;
@@ -33,6 +34,16 @@ const MAX_BRACKET_STEPS: usize = 200;
 /// Densities scanned between rho1 and the limiting compression for the first one on
 /// the Hugoniot that reaches the shock pressure.
 const SCAN_STEPS: usize = 256;
+
+/// The EOS state a jump starts from, or an error naming the material and the state.
+fn initial_state(material: &Material, rho1: f64, e1: f64) -> Result<EosState, String> {
+    material.eos.state(rho1, e1).map_err(|err| {
+        format!(
+            "initial state of '{}' (rho {rho1} kg/m3, e {e1} J/kg): {err}",
+            material.name
+        )
+    })
+}
 
 /// The state behind a steady shock that takes `material` from the state (`rho1` kg/m3,
 /// `e1` J/kg; its pressure p1 comes from the EOS) to pressure `p2` (Pa), for any EOS.
@@ -67,12 +78,7 @@ pub fn shock_from_state(
             material.name
         ));
     }
-    let start = material.eos.state(rho1, e1).map_err(|err| {
-        format!(
-            "initial state of '{}' (rho {rho1} kg/m3, e {e1} J/kg): {err}",
-            material.name
-        )
-    })?;
+    let start = initial_state(material, rho1, e1)?;
     if let Eos::MieGruneisen(mg) = material.eos
         && let Some(floor) = mg.p_min
         && p2 < floor
@@ -128,7 +134,7 @@ pub fn shock_from_state(
             Err(err) => Err(fail(rho2, err)),
         }
     };
-    let (mut lo, mut hi) = if p2 > p1 {
+    let (lo, hi) = if p2 > p1 {
         let top = compression_limit(&material.eos, rho1, reference_curve.is_some());
         if top <= rho1 {
             return Err(format!(
@@ -185,17 +191,7 @@ pub fn shock_from_state(
         }
         (lo, hi)
     };
-    loop {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if too_dense(mid)? {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
+    let (lo, hi) = bisect(lo, hi, |rho| Ok::<_, String>(!too_dense(rho)?))?;
     // Of the two adjacent densities, the one with the smaller residual; it must vanish
     // (a bracket without a sign change, against the limit, leaves a large one).
     let (rho2, r) = match (residual(lo), residual(hi)) {
@@ -290,12 +286,7 @@ pub fn shock_at_velocity(
             material.name
         ));
     }
-    let start = material.eos.state(rho1, e1).map_err(|err| {
-        format!(
-            "initial state of '{}' (rho {rho1} kg/m3, e {e1} J/kg): {err}",
-            material.name
-        )
-    })?;
+    let start = initial_state(material, rho1, e1)?;
     let p1 = start.p;
     if up == 0.0 {
         return shock_from_state(material, rho1, e1, p1);
@@ -315,17 +306,7 @@ pub fn shock_at_velocity(
             ));
         }
     }
-    loop {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if up_at(mid)? < up {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
+    let (lo, hi) = bisect(lo, hi, |p| Ok::<_, String>(up_at(p)? < up))?;
     let (a, b) = (
         shock_from_state(material, rho1, e1, lo)?,
         shock_from_state(material, rho1, e1, hi)?,
@@ -546,11 +527,7 @@ pub fn transmitted_shock(
     if !(v0.is_finite() && v0 > 0.0) {
         return Err(format!("impact velocity {v0} m/s is not positive"));
     }
-    let p0 = water
-        .eos
-        .state(water_rho, water_e)
-        .map_err(|err| format!("initial state of '{}': {err}", water.name))?
-        .p;
+    let p0 = initial_state(water, water_rho, water_e)?.p;
     let wall = shock_at_velocity(water, water_rho, water_e, v0)?;
     let reflected_at = |p: f64| shock_from_state(water, wall.rho, wall.e, p);
     let mixture_at = |p: f64| mixture_hugoniot(phases, p0, p);
@@ -567,17 +544,7 @@ pub fn transmitted_shock(
             return Err("no contact pressure brings the two sides to one velocity".into());
         }
     }
-    loop {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if mismatch(mid)? > 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
+    let (lo, hi) = bisect(lo, hi, |p| Ok::<_, String>(mismatch(p)? > 0.0))?;
     let p = if mismatch(lo)?.abs() < mismatch(hi)?.abs() {
         lo
     } else {

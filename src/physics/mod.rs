@@ -9,3 +9,4 @@ pub mod kernel;
 pub mod material;
 pub mod mixture;
 pub mod riemann;
+pub mod roots;

@@ -10,17 +10,19 @@
 //! Every snapshot that waves reflected from a wall may already have reached is flagged
 //! (stages::waves), and the headline results come from the last unflagged one.
 
-use super::inclusions::{Membership, shape};
+use super::inclusions::{CentreIndex, Membership, shape};
 use super::waves::Waves;
 use super::{as_pairs, output_attributes};
 use crate::config::{AnalysisParams, PipelineConfig};
 use crate::engine::stage::{Stage, StageContext};
-use crate::io::netcdf::{global_attributes, read_snapshot, read_state, read_table};
+use crate::io::nc::{read_column, read_number};
+use crate::io::netcdf::{read_snapshot, read_state};
 use crate::io::profiles::{ProfileSet, read_profiles};
 use crate::io::results::{Column, write_results};
 use crate::io::schema;
 use crate::sph::Vector;
 use crate::sph::particles::State;
+use nalgebra::DMatrix;
 
 /// The analysis stage.
 pub struct AnalysisStage {
@@ -46,6 +48,38 @@ pub struct SnapshotResult {
     pub shape_behind: f64,
     /// Mean aspect ratio of the inclusions ahead of the front (NaN if none).
     pub shape_ahead: f64,
+}
+
+impl SnapshotResult {
+    /// The longest relaxation length, in D (0 before the front is in the suspension).
+    pub fn zone(&self) -> f64 {
+        self.lengths.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+/// Mean aspect ratio of the inclusions wholly behind and wholly ahead of `front` in
+/// `state` (NaN where there are none), against their shapes `initial` at t = 0.
+fn mean_shapes<const D: usize>(
+    membership: &Membership,
+    initial: &[Option<DMatrix<f64>>],
+    state: &State<D>,
+    front: f64,
+    d: f64,
+) -> (f64, f64) {
+    let (mut behind, mut ahead) = ((0.0, 0usize), (0.0, 0usize));
+    for (i, s0) in initial.iter().enumerate() {
+        let (Some(s0), Some((centroid, cov))) = (s0, membership.moments(state, i)) else {
+            continue;
+        };
+        let a = shape(&cov, s0);
+        if centroid[0] < front - 0.5 * d {
+            behind = (behind.0 + a, behind.1 + 1);
+        } else if centroid[0] > front + 0.5 * d {
+            ahead = (ahead.0 + a, ahead.1 + 1);
+        }
+    }
+    let mean = |(s, n): (f64, usize)| if n > 0 { s / n as f64 } else { f64::NAN };
+    (mean(behind), mean(ahead))
 }
 
 /// A measured value and its analytic counterpart.
@@ -160,7 +194,10 @@ impl AnalysisStage {
         let margin = self.params.margin * d;
         let waves = Waves::of(c, phi)?;
         let x = &set.x;
-        let membership = Membership::find(initial, centres, 0.5 * d, c.geometry.cross_section);
+        let membership = Membership::find(
+            initial,
+            &CentreIndex::new(centres, d, c.geometry.cross_section),
+        );
         let shapes0: Vec<_> = (0..centres.len())
             .map(|k| membership.moments(initial, k).map(|m| m.1))
             .collect();
@@ -194,34 +231,18 @@ impl AnalysisStage {
                     }
                 })
                 .collect();
-            let zone = lengths
-                .iter()
-                .copied()
-                .filter(|l| l.is_finite())
-                .fold(0.0, f64::max)
-                * d;
-            let state = snapshot(k)?;
-            let (mut behind_sum, mut ahead_sum) = ((0.0, 0usize), (0.0, 0usize));
-            for (i, s0) in shapes0.iter().enumerate() {
-                let (Some(s0), Some((centroid, cov))) = (s0, membership.moments(&state, i)) else {
-                    continue;
-                };
-                let a = shape(&cov, s0);
-                if centroid[0] < front - 0.5 * d {
-                    behind_sum = (behind_sum.0 + a, behind_sum.1 + 1);
-                } else if centroid[0] > front + 0.5 * d {
-                    ahead_sum = (ahead_sum.0 + a, ahead_sum.1 + 1);
-                }
-            }
-            let mean = |(s, n): (f64, usize)| if n > 0 { s / n as f64 } else { f64::NAN };
-            snapshots.push(SnapshotResult {
+            let (shape_behind, shape_ahead) =
+                mean_shapes(&membership, &shapes0, &snapshot(k)?, front, d);
+            let mut result = SnapshotResult {
                 t,
                 front,
                 lengths,
-                reflected: waves.reflected(t, zone + margin),
-                shape_behind: mean(behind_sum),
-                shape_ahead: mean(ahead_sum),
-            });
+                reflected: false,
+                shape_behind,
+                shape_ahead,
+            };
+            result.reflected = waves.reflected(t, result.zone() * d + margin);
+            snapshots.push(result);
         }
         // The fluid: the last snapshot before the contact with a plateau to measure.
         let fluid_points: Vec<(usize, f64, f64)> = snapshots
@@ -277,7 +298,7 @@ impl AnalysisStage {
         );
         let (zone_behind, zone_ahead) = reference.map_or((None, None), |k| {
             let s = &snapshots[k];
-            let zone = s.lengths.iter().copied().fold(0.0, f64::max) * d;
+            let zone = s.zone() * d;
             let back = waves.contact_position(s.t) + margin;
             let wall = c.geometry.suspension_length - v0 * s.t;
             (
@@ -369,15 +390,11 @@ impl AnalysisStage {
         };
         let set = read_profiles(average)?;
         let initial: State<D> = read_state(geometry)?;
-        let centres: Vec<Vector<D>> = read_table(geometry, &schema::INCLUSION_CENTRES)?
+        let centres: Vec<Vector<D>> = read_column(geometry, schema::INCLUSION_CENTRES.name)?
             .chunks_exact(D)
             .map(Vector::<D>::from_column_slice)
             .collect();
-        let phi = global_attributes(geometry)?
-            .into_iter()
-            .find(|(k, _)| k == "phi_realised")
-            .and_then(|(_, v)| v.parse::<f64>().ok())
-            .ok_or_else(|| format!("{}: no phi_realised attribute", geometry.display()))?;
+        let phi = read_number(geometry, "phi_realised")?;
         let f = self.findings(
             &set,
             |k| read_snapshot::<D>(impact, k),
@@ -447,53 +464,43 @@ impl AnalysisStage {
             &as_pairs(&attrs),
             &numbers,
             &[
-                Column::of(&schema::SNAPSHOT_TIME, &one, &times),
                 Column {
-                    name: "threshold",
-                    units: "1",
-                    long_name: "slip threshold as a fraction of v0",
+                    spec: schema::SNAPSHOT_TIME,
+                    dims: &one,
+                    data: &times,
+                },
+                Column {
+                    spec: schema::THRESHOLD,
                     dims: &["threshold"],
                     data: thresholds,
                 },
                 Column {
-                    name: "front_position",
-                    units: "m",
-                    long_name: "shock front position (mixture velocity halfway between the states ahead and behind)",
+                    spec: schema::FRONT_POSITION,
                     dims: &one,
                     data: &front,
                 },
                 Column {
-                    name: "front_position_exact",
-                    units: "m",
-                    long_name: "shock front position from the Hugoniots",
+                    spec: schema::FRONT_POSITION_EXACT,
                     dims: &one,
                     data: &exact,
                 },
                 Column {
-                    name: "relaxation_length",
-                    units: "1",
-                    long_name: "distance behind the front over which |u_f - u_M| exceeds threshold * v0, in D",
+                    spec: schema::RELAXATION_LENGTH,
                     dims: &two,
                     data: &lengths,
                 },
                 Column {
-                    name: "after_reflection",
-                    units: "1",
-                    long_name: "1 where a wave reflected from a wall may have reached the front or the zone behind it",
+                    spec: schema::AFTER_REFLECTION,
                     dims: &one,
                     data: &flag,
                 },
                 Column {
-                    name: "aspect_ratio_behind",
-                    units: "1",
-                    long_name: "mean aspect ratio of the inclusions behind the front (thickness ratio in 1D)",
+                    spec: schema::ASPECT_RATIO_BEHIND,
                     dims: &one,
                     data: &behind,
                 },
                 Column {
-                    name: "aspect_ratio_ahead",
-                    units: "1",
-                    long_name: "mean aspect ratio of the inclusions ahead of the front",
+                    spec: schema::ASPECT_RATIO_AHEAD,
                     dims: &one,
                     data: &ahead,
                 },
@@ -558,11 +565,7 @@ impl Stage for AnalysisStage {
         vec!["average".into(), "impact".into(), "geometry".into()]
     }
     fn run(&self, ctx: &StageContext) -> Result<(), String> {
-        match self.config.geometry.dims {
-            1 => self.run_dim::<1>(ctx),
-            2 => self.run_dim::<2>(ctx),
-            _ => self.run_dim::<3>(ctx),
-        }
+        in_dimension!(self.config.geometry.dims, self, ctx)
     }
 }
 

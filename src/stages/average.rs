@@ -190,11 +190,7 @@ impl Stage for AverageStage {
         vec!["impact".into()]
     }
     fn run(&self, ctx: &StageContext) -> Result<(), String> {
-        match self.config.geometry.dims {
-            1 => self.run_dim::<1>(ctx),
-            2 => self.run_dim::<2>(ctx),
-            _ => self.run_dim::<3>(ctx),
-        }
+        in_dimension!(self.config.geometry.dims, self, ctx)
     }
 }
 

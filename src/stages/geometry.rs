@@ -5,12 +5,12 @@
 //! 2D, spheres in 3D, so a scene models no more than it needs. The realised volume
 //! fraction (the lattice staircase) is reported beside the requested one.
 
+use super::inclusions::CentreIndex;
 use super::{as_pairs, output_attributes};
-use crate::config::{GeometryParams, MaterialSpec, PipelineConfig};
+use crate::config::{GeometryParams, PipelineConfig};
 use crate::engine::stage::{Stage, StageContext};
 use crate::io::netcdf::{Table, write_state_with};
 use crate::io::schema;
-use crate::physics::eos::GruneisenForm;
 use crate::physics::material::Material;
 use crate::sph::Vector;
 use crate::sph::lattice::{Initial, Lattice};
@@ -26,19 +26,6 @@ pub struct GeometryStage {
     pub fluid: Material,
     /// See `fluid`.
     pub metal: Material,
-}
-
-/// Resolve a material name against the presets and the file's definitions.
-pub fn resolve(name: &str, custom: &[MaterialSpec]) -> Option<Material> {
-    Material::preset(name).or_else(|| {
-        custom.iter().find(|m| m.name == name).map(|m| {
-            let form = match m.form {
-                crate::config::GruneisenFormName::GammaRho => GruneisenForm::GammaRho,
-                crate::config::GruneisenFormName::GammaRho0 => GruneisenForm::GammaRho0,
-            };
-            Material::mie_gruneisen(&m.name, m.rho0, m.c, m.s, m.gamma, form)
-        })
-    })
 }
 
 impl GeometryStage {
@@ -132,32 +119,9 @@ pub fn build_scene<const D: usize>(
         lo,
         counts,
     };
-    let ly = g.cross_section;
-    let r2 = 0.25 * g.diameter * g.diameter;
-    // Bucket centres by x so each node checks only nearby inclusions.
-    let bucket = g.diameter;
-    let nb = (g.suspension_length / bucket).ceil() as usize + 1;
-    let mut buckets: Vec<Vec<usize>> = vec![vec![]; nb];
-    for (k, c) in centres.iter().enumerate() {
-        buckets[((c[0] / bucket) as usize).min(nb - 1)].push(k);
-    }
-    let inside = |x: &Vector<D>| {
-        if x[0] <= 0.0 || x[0] >= g.suspension_length {
-            return false;
-        }
-        let b = (x[0] / bucket) as isize;
-        (b - 1..=b + 1)
-            .filter(|&b| b >= 0 && (b as usize) < nb)
-            .any(|b| {
-                buckets[b as usize].iter().any(|&k| {
-                    let mut dx = x - centres[k];
-                    for a in 1..D {
-                        dx[a] -= ly * (dx[a] / ly).round();
-                    }
-                    dx.norm_squared() < r2
-                })
-            })
-    };
+    let index = CentreIndex::new(centres, g.diameter, g.cross_section);
+    let inside =
+        |x: &Vector<D>| x[0] > 0.0 && x[0] < g.suspension_length && index.containing(x).is_some();
     let (rho_f, rho_m) = (
         fluid
             .eos
@@ -247,11 +211,7 @@ impl Stage for GeometryStage {
         vec![]
     }
     fn run(&self, ctx: &StageContext) -> Result<(), String> {
-        match self.params.dims {
-            1 => self.run_dim::<1>(ctx),
-            2 => self.run_dim::<2>(ctx),
-            _ => self.run_dim::<3>(ctx),
-        }
+        in_dimension!(self.params.dims, self, ctx)
     }
 }
 

@@ -13,7 +13,8 @@ use super::{as_pairs, output_attributes, scene};
 use crate::config::{ImpactParams, LimiterName, OrderName, PipelineConfig};
 use crate::engine::stage::{Stage, StageContext};
 use crate::engine::store::hash_file;
-use crate::io::netcdf::{Table, read_state, read_table, write_snapshots, write_state_with};
+use crate::io::nc::read_column;
+use crate::io::netcdf::{Table, read_state, write_snapshots, write_state_with};
 use crate::io::schema;
 use crate::physics::mixture::contact_time;
 use crate::sph::Vector;
@@ -99,15 +100,14 @@ impl<const D: usize> Observer<D> for Recorder<'_> {
             totals.energy,
             totals.momentum[0],
         ]);
-        self.progress.update(
-            state.t / self.t_end,
-            &format!(
+        self.progress.update(state.t / self.t_end, || {
+            format!(
                 "t = {:.3} / {:.3} ns, step {}",
                 state.t * 1e9,
                 self.t_end * 1e9,
                 state.step
-            ),
-        );
+            )
+        });
         if state.t >= self.last_checkpoint + self.interval {
             if let Err(e) = self.checkpoint(state) {
                 self.error = Some(e);
@@ -140,7 +140,7 @@ fn newest_checkpoint<const D: usize>(work: &Path) -> Option<(State<D>, Vec<f64>)
             return None;
         }
         let state = read_state::<D>(&nc).ok()?;
-        let history = read_table(&nc, &schema::HISTORY).ok()?;
+        let history = read_column(&nc, schema::HISTORY.name).ok()?;
         Some((state, history))
     })
 }
@@ -261,10 +261,6 @@ impl Stage for ImpactStage {
         vec!["relax".into()]
     }
     fn run(&self, ctx: &StageContext) -> Result<(), String> {
-        match self.config.geometry.dims {
-            1 => self.run_dim::<1>(ctx),
-            2 => self.run_dim::<2>(ctx),
-            _ => self.run_dim::<3>(ctx),
-        }
+        in_dimension!(self.config.geometry.dims, self, ctx)
     }
 }

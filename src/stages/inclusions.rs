@@ -6,6 +6,7 @@
 use crate::sph::Vector;
 use crate::sph::particles::State;
 use nalgebra::DMatrix;
+use std::collections::BTreeMap;
 
 /// The particles of every inclusion.
 #[derive(Clone, Debug, PartialEq)]
@@ -25,39 +26,64 @@ fn separation<const D: usize>(a: &Vector<D>, b: &Vector<D>, period: f64) -> Vect
     d
 }
 
-impl Membership {
-    /// Assign every metal particle (id 1) of `initial` to the nearest of `centres`
-    /// within `radius` (particles further from every centre, none on a lattice, are
-    /// left out).
-    pub fn find<const D: usize>(
-        initial: &State<D>,
-        centres: &[Vector<D>],
-        radius: f64,
-        period: f64,
-    ) -> Self {
-        // Bucket centres by x so each particle checks only nearby ones.
-        let width = 2.0 * radius;
-        let x0 = centres.iter().map(|c| c[0]).fold(f64::INFINITY, f64::min);
-        let slot = |x: f64| ((x - x0) / width).floor() as i64;
-        let mut buckets: std::collections::BTreeMap<i64, Vec<usize>> = Default::default();
+/// Inclusion centres bucketed by x, one diameter per bucket, so that a point finds the
+/// inclusion it lies in by looking at three buckets. Geometry marks lattice nodes with
+/// it, and the analysis finds each inclusion's particles with it.
+pub struct CentreIndex<'a, const D: usize> {
+    centres: &'a [Vector<D>],
+    buckets: BTreeMap<i64, Vec<usize>>,
+    diameter: f64,
+    radius_squared: f64,
+    period: f64,
+}
+
+impl<'a, const D: usize> CentreIndex<'a, D> {
+    /// Inclusions of `diameter` at `centres`, periodic with `period` across x.
+    pub fn new(centres: &'a [Vector<D>], diameter: f64, period: f64) -> Self {
+        let mut buckets: BTreeMap<i64, Vec<usize>> = BTreeMap::new();
         for (k, c) in centres.iter().enumerate() {
-            buckets.entry(slot(c[0])).or_default().push(k);
+            buckets
+                .entry((c[0] / diameter).floor() as i64)
+                .or_default()
+                .push(k);
         }
-        let mut members = vec![Vec::new(); centres.len()];
+        Self {
+            centres,
+            buckets,
+            diameter,
+            radius_squared: 0.25 * diameter * diameter,
+            period,
+        }
+    }
+
+    /// The inclusion whose interior holds `x` (inclusions never overlap), if any.
+    pub fn containing(&self, x: &Vector<D>) -> Option<usize> {
+        let b = (x[0] / self.diameter).floor() as i64;
+        self.buckets
+            .range(b - 1..=b + 1)
+            .flat_map(|(_, ks)| ks)
+            .copied()
+            .find(|&k| {
+                separation(x, &self.centres[k], self.period).norm_squared() < self.radius_squared
+            })
+    }
+}
+
+impl Membership {
+    /// Assign every metal particle (id 1) of `initial` to the inclusion of `index` that
+    /// holds it (on the lattice every metal particle lies in one).
+    pub fn find<const D: usize>(initial: &State<D>, index: &CentreIndex<D>) -> Self {
+        let mut members = vec![Vec::new(); index.centres.len()];
         let p = &initial.particles;
         for i in (0..p.len()).filter(|&i| p.material[i] == 1) {
-            let b = slot(p.x[i][0]);
-            let nearest = (b - 1..=b + 1)
-                .filter_map(|b| buckets.get(&b))
-                .flatten()
-                .map(|&k| (separation(&p.x[i], &centres[k], period).norm(), k))
-                .filter(|&(d, _)| d <= radius)
-                .min_by(|a, b| a.0.total_cmp(&b.0));
-            if let Some((_, k)) = nearest {
+            if let Some(k) = index.containing(&p.x[i]) {
                 members[k].push(i);
             }
         }
-        Self { members, period }
+        Self {
+            members,
+            period: index.period,
+        }
     }
 
     /// Centroid and second-moment tensor (covariance, m^2) of inclusion `k` in `state`;
@@ -144,7 +170,8 @@ mod tests {
             })
             .unwrap();
         let mut state = State::new(parts);
-        let m = Membership::find(&state, &[centre], r, period);
+        let centres = [centre];
+        let m = Membership::find(&state, &CentreIndex::new(&centres, 2.0 * r, period));
         assert!(m.members[0].len() > 700, "{} particles", m.members[0].len());
         let (c0, cov0) = m.moments(&state, 0).unwrap();
         assert!(

@@ -2,6 +2,18 @@
 //! NetCDF file, through [`crate::engine::stage::Stage`]. [`registry`] builds the
 //! pipeline a configuration describes.
 
+/// `$stage.run_dim::<D>($ctx)` with D the scene's dimension `$dims` (1, 2, else 3):
+/// every stage body is written once, generic over D.
+macro_rules! in_dimension {
+    ($dims:expr, $stage:ident, $ctx:expr) => {
+        match $dims {
+            1 => $stage.run_dim::<1>($ctx),
+            2 => $stage.run_dim::<2>($ctx),
+            _ => $stage.run_dim::<3>($ctx),
+        }
+    };
+}
+
 pub mod analysis;
 pub mod average;
 pub mod geometry;

@@ -30,15 +30,16 @@ impl Progress {
         }
     }
 
-    /// Now `done` (0..1) of the way; `msg` says where (time, step, residual).
-    pub fn update(&mut self, done: f64, msg: &str) {
+    /// Now `done` (0..1) of the way; `msg` says where (time, step, residual). It is
+    /// called every step, so the message is made only when it is shown.
+    pub fn update(&mut self, done: f64, msg: impl FnOnce() -> String) {
         match &self.bar {
             Some(bar) => {
                 bar.set_position((1000.0 * done.clamp(0.0, 1.0)) as u64);
-                bar.set_message(msg.to_string());
+                bar.set_message(msg());
             }
             None if done >= self.next_line => {
-                eprintln!("{}: {msg}", self.label);
+                eprintln!("{}: {}", self.label, msg());
                 while self.next_line <= done {
                     self.next_line += 0.1;
                 }

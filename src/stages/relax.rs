@@ -9,6 +9,7 @@ use super::{as_pairs, output_attributes, scene};
 use crate::config::{PipelineConfig, RelaxParams};
 use crate::engine::stage::{Stage, StageContext};
 use crate::io::netcdf::{read_state, write_state};
+use crate::physics::roots::bisect;
 use crate::sph::particles::{Materials, State};
 use crate::sph::scheme::{ContactConfig, ContactSph};
 use crate::sph::solver::{Integrator, Solver};
@@ -23,7 +24,7 @@ pub struct RelaxStage {
     pub config: PipelineConfig,
 }
 
-/// Density at which `eos` gives pressure `p` at e = 0, by bisection on (0, rho_hi).
+/// Density at which `eos` gives pressure `p` at e = 0, by bisection on [rho0 / 2, 2 rho0].
 fn density_at(materials: &Materials, id: u8, p: f64) -> Result<f64, String> {
     let m = materials.get(id);
     let rho0 = m
@@ -31,15 +32,10 @@ fn density_at(materials: &Materials, id: u8, p: f64) -> Result<f64, String> {
         .reference_density()
         .ok_or("relax needs a Mie-Grueneisen EOS")?;
     let pressure = |rho: f64| m.eos.state(rho, 0.0).map(|s| s.p);
-    let (mut lo, mut hi) = (0.5 * rho0, 2.0 * rho0);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        match pressure(mid) {
-            Ok(q) if q < p => lo = mid,
-            Ok(_) => hi = mid,
-            Err(e) => return Err(format!("{}: no state at P0 = {p} Pa: {e}", m.name)),
-        }
-    }
+    let (lo, hi) = bisect(0.5 * rho0, 2.0 * rho0, |rho| match pressure(rho) {
+        Ok(q) => Ok(q < p),
+        Err(e) => Err(format!("{}: no state at P0 = {p} Pa: {e}", m.name)),
+    })?;
     Ok(0.5 * (lo + hi))
 }
 
@@ -85,13 +81,12 @@ impl RelaxStage {
                 let start = *first.get_or_insert(residual);
                 if start > self.params.tolerance && residual > 0.0 {
                     let done = (start / residual).ln() / (start / self.params.tolerance).ln();
-                    progress.update(
-                        done,
-                        &format!(
+                    progress.update(done, || {
+                        format!(
                             "step {k}, residual {residual:.3e} J/kg, tolerance {:.3e}",
                             self.params.tolerance
-                        ),
-                    );
+                        )
+                    });
                 }
                 if residual < self.params.tolerance || k >= self.params.max_steps {
                     if residual >= self.params.tolerance {
@@ -158,10 +153,6 @@ impl Stage for RelaxStage {
         vec!["geometry".into()]
     }
     fn run(&self, ctx: &StageContext) -> Result<(), String> {
-        match self.config.geometry.dims {
-            1 => self.run_dim::<1>(ctx),
-            2 => self.run_dim::<2>(ctx),
-            _ => self.run_dim::<3>(ctx),
-        }
+        in_dimension!(self.config.geometry.dims, self, ctx)
     }
 }

@@ -1,8 +1,7 @@
 //! What the stages after geometry share: the material table (fluid id 0, metal id 1)
 //! and the box (walls on x, periodic cross-section) of a configuration.
 
-use super::geometry::resolve;
-use crate::config::PipelineConfig;
+use crate::config::{PipelineConfig, resolve};
 use crate::sph::domain::{Axis, Domain, Wall};
 use crate::sph::particles::Materials;
 

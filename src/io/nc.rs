@@ -1,0 +1,100 @@
+//! What every NetCDF file of mesoshock shares: the header (CF convention and the
+//! caller's text attributes), variables written with units and long_name, errors that
+//! name the file, and the readers of a variable, a numeric attribute and all global
+//! attributes by name.
+
+use super::schema::VarSpec;
+use std::path::Path;
+
+/// A netCDF error, naming the file and what was being done.
+pub(crate) fn fail(path: &Path, what: &str, e: netcdf::Error) -> String {
+    format!("{}: {what}: {e}", path.display())
+}
+
+/// A new file (replacing `path`) with the CF convention and `globals` (name, text).
+pub(crate) fn create(path: &Path, globals: &[(&str, &str)]) -> Result<netcdf::FileMut, String> {
+    let mut f = netcdf::create(path).map_err(|e| fail(path, "create", e))?;
+    f.add_attribute("Conventions", "CF-1.8")
+        .map_err(|e| fail(path, "Conventions", e))?;
+    for (k, v) in globals {
+        f.add_attribute(k, *v).map_err(|e| fail(path, k, e))?;
+    }
+    Ok(f)
+}
+
+/// Add variable `spec` on `dims`, with its units and long_name, and fill it with `data`.
+pub(crate) fn put<T: netcdf::NcTypeDescriptor>(
+    f: &mut netcdf::FileMut,
+    path: &Path,
+    spec: &VarSpec,
+    dims: &[&str],
+    data: &[T],
+) -> Result<(), String> {
+    let mut v = f
+        .add_variable::<T>(spec.name, dims)
+        .map_err(|e| fail(path, spec.name, e))?;
+    v.put_attribute("units", spec.units)
+        .map_err(|e| fail(path, spec.name, e))?;
+    v.put_attribute("long_name", spec.long_name)
+        .map_err(|e| fail(path, spec.name, e))?;
+    v.put_values(data, ..).map_err(|e| fail(path, spec.name, e))
+}
+
+/// Open `path` for reading.
+pub(crate) fn open(path: &Path) -> Result<netcdf::File, String> {
+    netcdf::open(path).map_err(|e| fail(path, "open", e))
+}
+
+/// Variable `name` of an open file, flattened row-major.
+pub(crate) fn values<T: netcdf::NcTypeDescriptor + Copy>(
+    f: &netcdf::File,
+    path: &Path,
+    name: &str,
+) -> Result<Vec<T>, String> {
+    f.variable(name)
+        .ok_or_else(|| format!("{}: no variable '{name}'", path.display()))?
+        .get_values::<T, _>(..)
+        .map_err(|e| fail(path, name, e))
+}
+
+/// Variable `name` of a file, flattened row-major.
+pub fn read_column(path: &Path, name: &str) -> Result<Vec<f64>, String> {
+    values(&open(path)?, path, name)
+}
+
+/// Numeric global attribute `name` of a file (a number, or text that parses as one).
+pub fn read_number(path: &Path, name: &str) -> Result<f64, String> {
+    let f = open(path)?;
+    match f.attribute(name).map(|a| a.value()) {
+        Some(Ok(netcdf::AttributeValue::Double(v))) => Ok(v),
+        Some(Ok(netcdf::AttributeValue::Str(s))) => s.trim().parse().map_err(|_| {
+            format!(
+                "{}: attribute {name} = '{s}' is not a number",
+                path.display()
+            )
+        }),
+        Some(Ok(other)) => Err(format!(
+            "{}: attribute {name} is {other:?}, not a number",
+            path.display()
+        )),
+        Some(Err(e)) => Err(fail(path, name, e)),
+        None => Err(format!("{}: no attribute '{name}'", path.display())),
+    }
+}
+
+/// The global attributes of a file as (name, text) pairs, numbers printed.
+pub fn global_attributes(path: &Path) -> Result<Vec<(String, String)>, String> {
+    let f = open(path)?;
+    let mut out = vec![];
+    for a in f.attributes() {
+        let text = match a.value().map_err(|e| fail(path, a.name(), e))? {
+            netcdf::AttributeValue::Str(s) => s,
+            netcdf::AttributeValue::Longlong(v) => v.to_string(),
+            netcdf::AttributeValue::Int(v) => v.to_string(),
+            netcdf::AttributeValue::Double(v) => v.to_string(),
+            other => format!("{other:?}"),
+        };
+        out.push((a.name().to_string(), text));
+    }
+    Ok(out)
+}
