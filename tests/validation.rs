@@ -137,7 +137,7 @@ fn gold_onto_the_wall() {
 /// located to a fraction of a spacing, so its speed gets 3 % (measured +0.03 %).
 #[test]
 fn water_onto_gold() {
-    let (_dir, a) = run("water-gold", "");
+    let (_dir, a) = run("water-gold", "L1 error against the exact solution");
     exact_is(&a, "mixture_pressure", 31.336e9, 2e-5);
     exact_is(&a, "mixture_velocity", -1360.74, 1e-5);
     exact_is(&a, "mixture_density", 25827.4, 1e-5);
@@ -155,6 +155,39 @@ fn water_onto_gold() {
     }
     assert_eq!(number(&a, "reference_after_reflection"), 0.0);
     assert!(read_number(&a, "metal_fraction_behind_exact").is_err());
+    slab_l1(&a);
+}
+
+/// The L1 errors of water-gold at 8 ns against the exact whole-box solution
+/// (stages::slab; by then the reflected shock has reached the wall, at 7.02 ns, and a
+/// third shock, 31.3 -> 64.2 GPa, runs back from it; exact until it meets the contact
+/// at 8.26 ns). The bounds are the errors of this file at half its resolution
+/// (particles_per_diameter 5: density 85.16 kg/m3, velocity 17.18 m/s, pressure
+/// 5.287e8 Pa; this resolution gives 42.29, 10.57, 3.168e8; 20 gives 21.79, 7.056,
+/// 2.201e8). The pressure error is also below 2 % of the contact pressure: the box
+/// (26 um at 8 ns) holds two shocks of about 32 GPa (the third one and the
+/// transmitted one), each smeared over about 10 particles (0.6 and 0.8 um), and a
+/// linear ramp of width w under a jump dp adds dp w / 4 to the integral of
+/// |p - p exact|: 1.4 % of p* together, and a shock 0.1 um off its exact position
+/// adds 0.4 % more. Measured 1.01 %, almost half of it in the twice-shocked water,
+/// where the third shock runs 0.10 um ahead of the exact one: the simulated shocks
+/// lead the exact ones by offsets that shrink only slowly with resolution (the
+/// reflected shock at 6.5 ns by 0.13, 0.08, 0.06 um at 5, 10, 20 per D; part of it is
+/// the wall shock's +0.1 % speed, the same at every resolution, as in water-wall),
+/// so the velocity and pressure errors fall at order 0.5 to 0.7, density at order 1.
+fn slab_l1(a: &Path) {
+    for what in ["density", "velocity", "pressure"] {
+        let e = number(a, &format!("l1_error_{what}"));
+        assert!(e.is_finite() && e > 0.0, "L1 error of {what}: {e}");
+    }
+    l1_below(a, [85.16, 17.18, 5.287e8]);
+    let p_star = number(a, "mixture_pressure_exact");
+    let e = number(a, "l1_error_pressure");
+    println!("L1 error of pressure / p*: {:.4} %", 100.0 * e / p_star);
+    assert!(
+        e < 0.02 * p_star,
+        "L1 error of pressure {e} against p* {p_star}"
+    );
 }
 
 /// Planar Noh: shock speed 1/3 to 1 % (the front crosses 80 initial spacings; measured

@@ -11,7 +11,11 @@
 # gold). The analysis prints these beside the simulated values (and the water plateau
 # before the contact against 12.32 GPa). The reshock reflected into the water comes
 # back from the wall about 3.5 ns later; the analysis flags the snapshots it may have
-# reached (from 8.5 ns on) and measures at the last one before.
+# reached (from 8.5 ns on) and measures at the last one before. There it also writes
+# the particles' L1 errors against the exact whole-box solution (src/stages/slab.rs):
+# the reflected shock (9437 m/s into the wall-shocked water, which it compresses to
+# 1730.2 kg/m3) reaches the wall at 7.02 ns, and the third shock that brings the water
+# to rest there (64.19 GPa) meets the contact at 8.26 ns, the end of the exact window.
 #
 # Why not the two-block test of tests/exact_wall.rs (water at 1000 m/s onto gold at
 # rest: 109.38 m/s, 3.708 GPa): there water at its reference state hits gold directly,

@@ -12,13 +12,15 @@
 //!
 //! The exact validation scenes (experiments/validation/) reuse the same comparison
 //! table: a solid slab (phi = 1) is the suspension case with the metal alone, and has
-//! no relaxation zone or inclusions; a fluid column (phi = 0, [`super::column`]) and a
-//! shock tube ([`super::tube`]) have their own exact solutions, against which the
-//! particles' L1 errors are reported too ([`super::profile_error`]).
+//! no relaxation zone or inclusions; it, a fluid column (phi = 0, [`super::column`])
+//! and a shock tube ([`super::tube`]) have exact whole-box solutions (the slab's in
+//! [`super::slab`]), against which the particles' L1 errors are reported too
+//! ([`super::profile_error`]).
 
 use super::inclusions::{CentreIndex, Membership, shape};
-use super::profile_error::ProfileErrors;
+use super::profile_error::{ProfileErrors, l1_errors};
 use super::scene::{self, SceneKind};
+use super::slab::SlabExact;
 use super::waves::Waves;
 use super::{as_pairs, column, output_attributes, tube};
 use crate::config::{AnalysisParams, PipelineConfig};
@@ -271,7 +273,7 @@ pub struct Findings {
     /// mean something (a suspension); otherwise they are neither stored nor printed.
     pub inclusions: bool,
     /// L1 errors of the reference snapshot's particles against the exact solution
-    /// (columns and shock tubes).
+    /// (columns, slabs and shock tubes).
     pub errors: Option<ProfileErrors>,
     /// Text attributes (the note on the paper's pressure).
     pub notes: Vec<(&'static str, String)>,
@@ -565,6 +567,21 @@ impl AnalysisStage {
                 },
             ]);
         }
+        // A slab has an exact whole-box solution (stages::slab) when the wave reflected
+        // into the fluid is a shock, until a wave meets a wall or comes back to the
+        // contact: the reference snapshot's L1 errors against it, if it is that early.
+        let errors = match reference {
+            Some(k) if slab => match SlabExact::of(c, &waves)? {
+                Some(exact) if snapshots[k].t <= exact.until => {
+                    let t = snapshots[k].t;
+                    Some(l1_errors(&snapshot(k)?, &scene::materials(c)?, |x| {
+                        exact.at(x, t)
+                    })?)
+                }
+                _ => None,
+            },
+            _ => None,
+        };
         let front_exact = snapshots
             .iter()
             .map(|s| waves.front_position(s.t))
@@ -584,7 +601,7 @@ impl AnalysisStage {
                 units.time(waves.right_wall_time)
             ),
             inclusions: !slab,
-            errors: None,
+            errors,
             notes: paper_note(c, waves.fluid_pressure),
             units,
             trajectory,
@@ -830,7 +847,9 @@ impl Stage for AnalysisStage {
         // 3: a snapshot is flagged when a reflected wave may have reached any point
         //    between the contact and the front (the plateau is sampled back to the
         //    contact), not only the zone.
-        3
+        // 4: a slab writes the L1 errors of its reference snapshot against its exact
+        //    whole-box solution (stages::slab).
+        4
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");

@@ -26,6 +26,7 @@ pub mod registry;
 pub mod relax;
 pub mod scene;
 pub mod series;
+pub mod slab;
 pub mod tube;
 pub mod waves;
 

@@ -1,7 +1,8 @@
 //! L1 errors of a particle snapshot against an exact 1D solution (density, x velocity
 //! and pressure as functions of x), for the validation scenes whose whole profile is
-//! known: a column onto the wall (one Hugoniot jump; planar Noh for a cold ideal gas)
-//! and a shock tube (the Riemann solution). Each error is the volume-weighted mean of
+//! known: a column onto the wall (one Hugoniot jump; planar Noh for a cold ideal gas),
+//! a slab (the wall shock, then the impedance match's two shocks: stages::slab) and a
+//! shock tube (the Riemann solution). Each error is the volume-weighted mean of
 //! |simulated - exact| over every particle (weights m / rho), as tests/sod_noh.rs
 //! measures it, so it is a mean over the box and comparable between resolutions.
 
