@@ -16,6 +16,7 @@
 
 pub mod cli;
 pub mod config;
+pub mod convergence;
 pub mod engine;
 pub mod estimate;
 pub mod figures;

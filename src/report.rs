@@ -8,6 +8,7 @@
 //! particle file for ParaView the same way, from the artifact alone.
 
 use crate::config::PipelineConfig;
+use crate::convergence::Line;
 use crate::figures::{LineOptions, Map, Panel, Series, line_panels, line_panels_with, maps};
 use crate::io::nc::read_column;
 use crate::io::netcdf::read_snapshot;
@@ -311,4 +312,65 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
         },
     )?;
     Ok(vec![stem])
+}
+
+/// A convergence study's charts: per case, one log-log panel per quantity of its error
+/// against the impact's particle-steps, one line per scheme with its observed order in
+/// the legend; `dir/convergence_<case>.{png,svg}`.
+pub fn convergence_figures(lines: &[Line], dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut cases: Vec<&str> = vec![];
+    for l in lines {
+        if !cases.contains(&l.case.as_str()) {
+            cases.push(&l.case);
+        }
+    }
+    let mut stems = vec![];
+    for case in cases {
+        let mut quantities: Vec<&str> = vec![];
+        for l in lines.iter().filter(|l| l.case == case) {
+            if !quantities.contains(&l.quantity.as_str()) {
+                quantities.push(&l.quantity);
+            }
+        }
+        let panels: Vec<Panel> = quantities
+            .iter()
+            .map(|q| Panel {
+                y_label: quantity_label(q),
+                series: lines
+                    .iter()
+                    .filter(|l| l.case == case && l.quantity == *q)
+                    .map(|l| Series {
+                        label: format!("{} (order {:.2})", l.label, l.order),
+                        x: l.points.iter().map(|p| p.particle_steps).collect(),
+                        y: l.points.iter().map(|p| p.error).collect(),
+                    })
+                    .collect(),
+                log_y: true,
+            })
+            .collect();
+        let stem = dir.join(format!("convergence_{case}"));
+        line_panels_with(
+            &stem,
+            &format!("Error against cost: {case}"),
+            "cost: particle-steps of the impact",
+            &panels,
+            LineOptions {
+                log_x: true,
+                markers: true,
+            },
+        )?;
+        stems.push(stem);
+    }
+    Ok(stems)
+}
+
+/// The y label of a convergence panel.
+fn quantity_label(q: &str) -> String {
+    match q {
+        "l1_error_density" => "L1 error of density (kg/m3)".into(),
+        "l1_error_velocity" => "L1 error of u_x (m/s)".into(),
+        "l1_error_pressure" => "L1 error of pressure (Pa)".into(),
+        q if q.ends_with(" vs finest") => format!("|rel. diff.| of {q}"),
+        q => format!("|rel. error| of {q}"),
+    }
 }

@@ -6,12 +6,12 @@
 
 use crate::config::experiment::Experiment;
 use crate::engine::runner::{EngineError, RunOptions, StageReport};
+use crate::engine::store::Manifest;
 use crate::engine::store::Store;
-use crate::io::nc::global_attributes;
+use crate::io::nc::{dimension_length, global_attributes};
 use crate::io::results::{Column, write_results};
 use crate::io::schema::VarSpec;
 use crate::stages::registry;
-use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -26,20 +26,46 @@ pub const COMPARED: [(&str, &str); 6] = [
     ("metal_fraction_behind", "1"),
 ];
 
+/// The two outputs of one run a summary reads: the analysis results and the impact,
+/// whose size and manifest give the run's cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunFiles {
+    /// The impact's output file (its manifest.json beside it).
+    pub impact: PathBuf,
+    /// The analysis output file.
+    pub analysis: PathBuf,
+}
+
 /// One row of a summary.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
-    /// The swept values, as written in the experiment.
+    /// The case (scene) the run belongs to.
+    pub case: String,
+    /// The swept values, as written in the experiment, one per parameter of the
+    /// summary ("" where this run's case does not sweep it).
     pub values: Vec<String>,
     /// The analysis artifact the numbers come from.
     pub analysis: PathBuf,
-    /// (column, value): relaxation lengths, then [`COMPARED`], then the rest.
+    /// (column, value): relaxation lengths, then [`COMPARED`], then the cost
+    /// ([`COST`]), then every other numeric result of the analysis.
     pub numbers: Vec<(String, f64)>,
 }
+
+/// The cost columns of every row: particles, time steps, their product, and the wall
+/// time the impact took when it was computed (from its manifest; a cached run keeps
+/// the time of the run that computed it).
+pub const COST: [(&str, &str); 4] = [
+    ("particles", "1"),
+    ("steps", "1"),
+    ("particle_steps", "1"),
+    ("impact_wall_time", "s"),
+];
 
 /// A study's results.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
+    /// Whether the experiment has several cases (then the CSV starts with `case`).
+    pub has_cases: bool,
     /// Swept parameter paths.
     pub parameters: Vec<String>,
     /// One row per run, in sweep order.
@@ -86,16 +112,16 @@ fn plain(v: &serde_yaml::Value) -> String {
         .to_string()
 }
 
-/// The summary of `exp` from the analysis outputs of its runs, in run order.
-pub fn collect(exp: &Experiment, analyses: &[PathBuf]) -> Result<Summary, String> {
+/// The summary of `exp` from the outputs of its runs, in run order.
+pub fn collect(exp: &Experiment, files: &[RunFiles]) -> Result<Summary, String> {
     let mut rows = vec![];
-    for (r, analysis) in exp.runs.iter().zip(analyses) {
-        let attributes: HashMap<String, String> =
-            global_attributes(analysis)?.into_iter().collect();
+    for (r, f) in exp.runs.iter().zip(files) {
+        let attributes = global_attributes(&f.analysis)?;
         let number = |name: &str| {
             attributes
-                .get(name)
-                .and_then(|v| v.parse().ok())
+                .iter()
+                .find(|(n, _)| n == name)
+                .and_then(|(_, v)| v.parse().ok())
                 .unwrap_or(f64::NAN)
         };
         let mut names: Vec<String> = r
@@ -122,22 +148,55 @@ pub fn collect(exp: &Experiment, analyses: &[PathBuf]) -> Result<Summary, String
         ] {
             names.push(name.into());
         }
+        let mut numbers: Vec<(String, f64)> = names
+            .into_iter()
+            .map(|n| {
+                let v = number(&n);
+                (n, v)
+            })
+            .collect();
+        numbers.extend(cost(&f.impact)?);
+        for (name, text) in &attributes {
+            if name != "key"
+                && !numbers.iter().any(|(n, _)| n == name)
+                && let Ok(v) = text.parse::<f64>()
+            {
+                numbers.push((name.clone(), v));
+            }
+        }
         rows.push(Row {
-            values: r.values.iter().map(|(_, v)| plain(v)).collect(),
-            analysis: analysis.clone(),
-            numbers: names
-                .into_iter()
-                .map(|n| {
-                    let v = number(&n);
-                    (n, v)
-                })
+            case: exp.cases[r.case].name.clone(),
+            values: exp
+                .parameters
+                .iter()
+                .map(|p| r.value(p).map(plain).unwrap_or_default())
                 .collect(),
+            analysis: f.analysis.clone(),
+            numbers,
         });
     }
     Ok(Summary {
+        has_cases: exp.cases.len() > 1,
         parameters: exp.parameters.clone(),
         rows,
     })
+}
+
+/// The [`COST`] columns of a run from its impact output and manifest.
+fn cost(impact: &Path) -> Result<Vec<(String, f64)>, String> {
+    let particles = dimension_length(impact, "particle")? as f64;
+    let steps = dimension_length(impact, "step")? as f64;
+    let manifest = impact.with_file_name("manifest.json");
+    let text =
+        std::fs::read_to_string(&manifest).map_err(|e| format!("{}: {e}", manifest.display()))?;
+    let m: Manifest =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", manifest.display()))?;
+    Ok(vec![
+        ("particles".into(), particles),
+        ("steps".into(), steps),
+        ("particle_steps".into(), particles * steps),
+        ("impact_wall_time".into(), m.finished - m.started),
+    ])
 }
 
 impl Summary {
@@ -171,9 +230,10 @@ impl Summary {
     pub fn csv(&self) -> String {
         let columns = self.columns();
         let mut out = String::new();
-        let header: Vec<&str> = self
-            .parameters
+        let case = self.has_cases.then(|| "case".to_string());
+        let header: Vec<&str> = case
             .iter()
+            .chain(&self.parameters)
             .chain(&columns)
             .map(String::as_str)
             .chain(["analysis"])
@@ -181,7 +241,8 @@ impl Summary {
         let _ = writeln!(out, "{}", header.join(","));
         let values: Vec<Vec<f64>> = columns.iter().map(|c| self.column(c)).collect();
         for (k, r) in self.rows.iter().enumerate() {
-            let mut cells: Vec<String> = r.values.clone();
+            let mut cells: Vec<String> = case.iter().map(|_| r.case.clone()).collect();
+            cells.extend(r.values.iter().cloned());
             cells.extend(values.iter().map(|column| {
                 let v = column[k];
                 if v.is_nan() {
@@ -204,8 +265,15 @@ impl Summary {
         // NetCDF: numeric swept parameters and every number on a `run` dimension.
         let mut names: Vec<(String, String, Vec<f64>)> = vec![];
         for (p, name) in self.parameters.iter().enumerate() {
-            let values: Option<Vec<f64>> =
-                self.rows.iter().map(|r| r.values[p].parse().ok()).collect();
+            // A case that does not sweep it reads NaN there.
+            let values: Option<Vec<f64>> = self
+                .rows
+                .iter()
+                .map(|r| match r.values[p].as_str() {
+                    "" => Some(f64::NAN),
+                    v => v.parse().ok(),
+                })
+                .collect();
             if let Some(values) = values {
                 names.push((name.clone(), format!("swept parameter {name}"), values));
             }
@@ -243,6 +311,21 @@ impl Summary {
 fn units_of(name: &str) -> &'static str {
     if name.starts_with("relaxation_length") {
         return "1";
+    }
+    if let Some((_, u)) = COST.iter().find(|(n, _)| *n == name) {
+        return u;
+    }
+    if name.ends_with("_relative_difference") || name.ends_with("_is_lower_bound") {
+        return "1";
+    }
+    if name.ends_with("_time") {
+        return "s";
+    }
+    match name {
+        "l1_error_density" => return "kg m-3",
+        "l1_error_velocity" => return "m s-1",
+        "l1_error_pressure" => return "Pa",
+        _ => {}
     }
     COMPARED
         .iter()

@@ -2,20 +2,10 @@
 //! of the default pipeline in a fresh folder.
 
 use std::path::Path;
-use std::process::Command;
+mod common;
 
-fn mesoshock(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mesoshock"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::process::mesoshock;
+use std::process::Command;
 
 fn listing(dir: &Path) -> Vec<String> {
     let mut v = vec![];

@@ -5,20 +5,9 @@
 //! stage that is missing once one is removed.
 
 use std::path::Path;
-use std::process::Command;
+mod common;
 
-fn mesoshock(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mesoshock"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::process::mesoshock;
 
 fn manifests(dir: &Path, stage: &str) -> usize {
     std::fs::read_dir(dir.join("artifacts").join(stage))

@@ -4,12 +4,13 @@
 use super::{Failure, bad, cached_output, failed, open_store, pipeline_of, pool};
 use crate::config::experiment::{Experiment, is_experiment, load_experiment};
 use crate::config::{self, PipelineConfig};
+use crate::convergence;
 use crate::engine::key::Key;
 use crate::engine::runner::{RunOptions, StageReport};
 use crate::engine::store::Store;
-use crate::report::{Sources, pipeline_figures, study_figures};
+use crate::report::{Sources, convergence_figures, pipeline_figures, study_figures};
 use crate::stages::registry;
-use crate::study;
+use crate::study::{self, RunFiles};
 use std::path::{Path, PathBuf};
 
 /// Where a study's summary and plots go: <artifacts>/studies/<experiment file stem>/.
@@ -52,23 +53,34 @@ pub fn run_study(
             code: if e.stage.is_empty() { 2 } else { 1 },
             message: e.to_string(),
         })?;
-    let mut analyses = vec![];
+    let mut files = vec![];
     for (r, reports) in exp.runs.iter().zip(&reports) {
         let outputs = Outputs::of(reports);
         draw(&r.config, &outputs, &store).map_err(failed)?;
-        analyses.push(outputs.analysis);
+        files.push(outputs.files());
     }
-    write_study(&exp, &analyses, &store).map_err(failed)
+    write_study(&exp, &files, &store).map_err(failed)
 }
 
-fn write_study(exp: &Experiment, analyses: &[PathBuf], store: &Store) -> Result<(), String> {
-    let summary = study::collect(exp, analyses)?;
+fn write_study(exp: &Experiment, files: &[RunFiles], store: &Store) -> Result<(), String> {
+    let summary = study::collect(exp, files)?;
     let dir = study_dir(store, &exp.file);
     summary.write(&dir, &exp.file)?;
-    study_figures(&summary, &dir)?;
     println!("summary: {}", dir.join("summary.csv").display());
     println!("summary: {}", dir.join("summary.nc").display());
-    println!("figure: {}", dir.join("relaxation_length.png").display());
+    let Some(spec) = &exp.convergence else {
+        for stem in study_figures(&summary, &dir)? {
+            println!("figure: {}.png", stem.display());
+        }
+        return Ok(());
+    };
+    let lines = convergence::lines(exp, &summary);
+    convergence::write(&lines, &spec.along, &dir)?;
+    println!("convergence: {}", dir.join("convergence.csv").display());
+    print!("{}", convergence::orders_table(&lines));
+    for stem in convergence_figures(&lines, &dir)? {
+        println!("figure: {}.png", stem.display());
+    }
     Ok(())
 }
 
@@ -95,6 +107,14 @@ impl Outputs {
             average: get("average").output.clone(),
             analysis: get("analysis").output.clone(),
             analysis_key: get("analysis").key.clone(),
+        }
+    }
+
+    /// What a study's summary reads of the run.
+    fn files(&self) -> RunFiles {
+        RunFiles {
+            impact: self.impact.clone(),
+            analysis: self.analysis.clone(),
         }
     }
 
@@ -138,13 +158,13 @@ pub fn figures(file: &Path, artifacts: &Path) -> Result<(), Failure> {
     let store = open_store(artifacts)?;
     if is_experiment(&text) {
         let exp = load_experiment(file).map_err(|e| bad(e.to_string()))?;
-        let mut analyses = vec![];
+        let mut files = vec![];
         for r in &exp.runs {
             let outputs = Outputs::cached(&r.config, &store).map_err(failed)?;
             draw(&r.config, &outputs, &store).map_err(failed)?;
-            analyses.push(outputs.analysis);
+            files.push(outputs.files());
         }
-        write_study(&exp, &analyses, &store).map_err(failed)
+        write_study(&exp, &files, &store).map_err(failed)
     } else {
         let c = config::load(file).map_err(|e| bad(e.to_string()))?;
         let outputs = Outputs::cached(&c, &store).map_err(failed)?;

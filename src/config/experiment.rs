@@ -14,6 +14,23 @@
 //!   impact.v0: [1000, 2000]
 //!   impact.t_end: [3.0e-9, 2.0e-9]
 //! ```
+//!
+//! A study over several scenes (a convergence study runs the same schemes on each exact
+//! case) lists `cases` instead of one `base`: each case has its own base, `set`, `sweep`
+//! and `zip`, and the top-level ones apply to every case on top (its `set` first, so a
+//! case's own `set` wins; every case row with every top-level row). A `convergence`
+//! section names the parameter along which each line of the convergence charts runs,
+//! and each case names the analysis results charted as errors ([`Case::errors`]).
+//!
+//! ```yaml
+//! cases:
+//!   - base: validation/sod.yaml
+//!     sweep: {geometry.particles_per_diameter: [2, 4, 8]}
+//!     errors: [l1_error_density, star_pressure]
+//! zip:
+//!   impact.scheme.kind: [contact, monaghan]
+//! convergence: {along: geometry.particles_per_diameter}
+//! ```
 
 use super::{ConfigError, PipelineConfig, locate, validate};
 use serde::Deserialize;
@@ -24,6 +41,26 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ExperimentFile {
+    #[serde(default)]
+    base: Option<PathBuf>,
+    #[serde(default)]
+    cases: Vec<CaseFile>,
+    #[serde(default)]
+    set: Mapping,
+    #[serde(default)]
+    sweep: Mapping,
+    #[serde(default)]
+    zip: Mapping,
+    #[serde(default)]
+    convergence: Option<Convergence>,
+}
+
+/// One case of a multi-scene experiment as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CaseFile {
+    #[serde(default)]
+    name: Option<String>,
     base: PathBuf,
     #[serde(default)]
     set: Mapping,
@@ -31,11 +68,46 @@ struct ExperimentFile {
     sweep: Mapping,
     #[serde(default)]
     zip: Mapping,
+    #[serde(default)]
+    errors: Vec<String>,
+    #[serde(default)]
+    against_finest: Vec<String>,
+}
+
+/// What a convergence study charts: lines along one swept parameter (the resolution),
+/// one line per combination of the other swept values.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Convergence {
+    /// The swept parameter each line runs along (its values are the resolution).
+    pub along: String,
+    /// Legend labels of the lines, in the order their first run appears; the swept
+    /// values joined when absent.
+    #[serde(default)]
+    pub labels: Vec<String>,
+}
+
+/// One scene of an experiment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Case {
+    /// Its name: as written, else the base file's stem.
+    pub name: String,
+    /// The base pipeline file, resolved.
+    pub base: PathBuf,
+    /// Analysis results charted as errors: an attribute that is an error itself
+    /// (`l1_error_pressure`), or the stem of a comparison (`fluid_pressure`), whose
+    /// relative difference from the exact value is taken.
+    pub errors: Vec<String>,
+    /// Analysis results with no exact value, charted as the relative difference from
+    /// the finest run of the same line.
+    pub against_finest: Vec<String>,
 }
 
 /// One run of a study: the values it sets and the checked configuration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Run {
+    /// Index of its case in [`Experiment::cases`].
+    pub case: usize,
     /// (dotted path, value) of every swept parameter, in the file's order.
     pub values: Vec<(String, Value)>,
     /// The base with the values put in.
@@ -47,37 +119,90 @@ pub struct Run {
 pub struct Experiment {
     /// The experiment file.
     pub file: PathBuf,
-    /// The base pipeline file, resolved.
-    pub base: PathBuf,
-    /// Swept parameter paths, cartesian ones first, then zipped ones.
+    /// Its scenes: one for a file with a single `base`.
+    pub cases: Vec<Case>,
+    /// Swept parameter paths over all cases, cartesian ones first, then zipped ones.
     pub parameters: Vec<String>,
-    /// Every run, in sweep order (the last cartesian parameter varies fastest).
+    /// Every run, case by case, in sweep order (the last cartesian parameter varies
+    /// fastest).
     pub runs: Vec<Run>,
+    /// The convergence charts asked for, if any.
+    pub convergence: Option<Convergence>,
 }
 
-/// Whether YAML text is an experiment (it names a base) rather than a pipeline.
+impl Run {
+    /// The value this run gives swept parameter `name`, if it sweeps it.
+    pub fn value(&self, name: &str) -> Option<&Value> {
+        self.values.iter().find(|(n, _)| n == name).map(|(_, v)| v)
+    }
+}
+
+/// Whether YAML text is an experiment (it names a base or cases) rather than a
+/// pipeline.
 pub fn is_experiment(text: &str) -> bool {
     serde_yaml::from_str::<Value>(text)
         .ok()
-        .and_then(|v| v.get("base").cloned())
-        .is_some()
+        .is_some_and(|v| v.get("base").is_some() || v.get("cases").is_some())
 }
 
-fn error(file: &Path, text: &str, section: &str, key: &str, message: String) -> ConfigError {
-    let line = locate::line_of(text, section).map(|start| {
-        text.lines()
-            .enumerate()
-            .skip(start)
-            .find(|(_, l)| l.trim_start().starts_with(&format!("{key}:")))
-            .map_or(start, |(k, _)| k + 1)
-    });
-    ConfigError {
-        file: file.to_path_buf(),
-        line,
-        column: None,
-        field: format!("{section}.{key}"),
-        message,
+/// Where in the text a section of the experiment (or of one of its cases) is written.
+#[derive(Clone, Copy)]
+struct Place<'a> {
+    file: &'a Path,
+    text: &'a str,
+    /// 0-based line where the case's list item starts; 0 for the top level.
+    from: usize,
+    /// The case's name, for messages; empty at the top level.
+    case: &'a str,
+}
+
+impl Place<'_> {
+    fn error(&self, section: &str, key: &str, message: String) -> ConfigError {
+        let lines: Vec<&str> = self.text.lines().collect();
+        let after = |from: usize, name: &str| {
+            lines
+                .iter()
+                .enumerate()
+                .skip(from)
+                .find(|(_, l)| {
+                    l.trim_start()
+                        .trim_start_matches("- ")
+                        .starts_with(&format!("{name}:"))
+                })
+                .map(|(k, _)| k)
+        };
+        let start = if self.case.is_empty() {
+            locate::line_of(self.text, section).map(|l| l - 1)
+        } else {
+            after(self.from, section)
+        };
+        let line = start.map(|s| after(s, key).map_or(s, |k| k) + 1);
+        let message = if self.case.is_empty() {
+            message
+        } else {
+            format!("case {}: {message}", self.case)
+        };
+        ConfigError {
+            file: self.file.to_path_buf(),
+            line,
+            column: None,
+            field: format!("{section}.{key}"),
+            message,
+        }
     }
+}
+
+/// The 0-based line of the `k`-th item of the top-level `cases` list.
+fn case_line(text: &str, k: usize) -> usize {
+    let Some(start) = locate::line_of(text, "cases") else {
+        return 0;
+    };
+    text.lines()
+        .enumerate()
+        .skip(start)
+        .filter(|(_, l)| l.trim_start().starts_with("- "))
+        .nth(k)
+        .map_or(start, |(n, _)| n)
 }
 
 /// The value at dotted `path` of `v`; None if some part is not there.
@@ -85,9 +210,51 @@ fn at<'a>(v: &'a Value, path: &str) -> Option<&'a Value> {
     path.split('.').try_fold(v, |v, part| v.get(part))
 }
 
-/// The value at dotted `path` of `v`, mutably; None if some part is not there.
-fn slot<'a>(v: &'a mut Value, path: &str) -> Option<&'a mut Value> {
-    path.split('.').try_fold(v, |v, part| v.get_mut(part))
+/// Put `value` at dotted `path` of `v`, adding the last part to its section if it is
+/// not there (a field serialised only when it differs from its default); false if the
+/// section is not there.
+fn put(v: &mut Value, path: &str, value: Value) -> bool {
+    let (section, leaf) = path.rsplit_once('.').unwrap_or(("", path));
+    let parent = if section.is_empty() {
+        Some(v)
+    } else {
+        section.split('.').try_fold(v, |v, part| v.get_mut(part))
+    };
+    match parent {
+        Some(Value::Mapping(m)) => {
+            m.insert(Value::String(leaf.into()), value);
+            true
+        }
+        _ => false,
+    }
+}
+
+/// Whether `name` is a parameter of `tree`: a leaf of it, or a field its section takes
+/// that is left out while it holds its default (`impact.scheme.kind`), found by
+/// parsing the tree with `sample` put there.
+fn is_parameter(tree: &Value, name: &str, sample: &Value) -> bool {
+    if at(tree, name).is_some() {
+        return true;
+    }
+    let mut v = tree.clone();
+    put(&mut v, name, sample.clone())
+        && serde_yaml::from_value::<PipelineConfig>(v)
+            .err()
+            .is_none_or(|e| !e.to_string().contains("unknown field"))
+}
+
+/// One (section, mapping) of overrides as written: where it stands and what it says.
+struct Written<'a> {
+    place: Place<'a>,
+    section: &'static str,
+    map: &'a Mapping,
+}
+
+/// A swept or set parameter: its path, its values, and where it was written.
+struct Parameter<'a> {
+    name: String,
+    values: Vec<Value>,
+    written: &'a Written<'a>,
 }
 
 /// Read and expand an experiment file.
@@ -95,110 +262,271 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, ConfigError> {
     let text = super::read(path)?;
     let file: ExperimentFile =
         serde_yaml::from_str(&text).map_err(|e| super::yaml_error(path, e))?;
-    let base = path.parent().unwrap_or(Path::new(".")).join(&file.base);
-    let base_config = super::load(&base)?;
-    // The full parameter tree, defaults filled in: every sweepable path is a leaf of it.
-    let tree =
-        serde_yaml::to_value(&base_config).map_err(|e| ConfigError::whole(path, e.to_string()))?;
-    let key_of = |section: &str, k: &Value| -> Result<String, ConfigError> {
+    let top = Place {
+        file: path,
+        text: &text,
+        from: 0,
+        case: "",
+    };
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let single = match (&file.base, file.cases.is_empty()) {
+        (Some(base), true) => Some(CaseFile {
+            name: None,
+            base: base.clone(),
+            set: Mapping::new(),
+            sweep: Mapping::new(),
+            zip: Mapping::new(),
+            errors: vec![],
+            against_finest: vec![],
+        }),
+        (None, false) => None,
+        (Some(_), false) => {
+            return Err(top.error(
+                "base",
+                "",
+                "give either one base or a list of cases, not both".into(),
+            ));
+        }
+        (None, true) => {
+            return Err(ConfigError::whole(
+                path,
+                "an experiment names a base pipeline (base:) or a list of cases (cases:)".into(),
+            ));
+        }
+    };
+    let written: Vec<(CaseFile, usize)> = match single {
+        Some(c) => vec![(c, 0)],
+        None => file
+            .cases
+            .iter()
+            .enumerate()
+            .map(|(k, c)| (c.clone(), case_line(&text, k)))
+            .collect(),
+    };
+    let mut cases = vec![];
+    let mut runs = vec![];
+    let mut parameters: Vec<String> = vec![];
+    for (k, (case, from)) in written.iter().enumerate() {
+        let base = dir.join(&case.base);
+        let name = case.name.clone().unwrap_or_else(|| {
+            base.file_stem()
+                .map_or_else(|| format!("case {}", k + 1), |s| s.to_string_lossy().into())
+        });
+        if cases.iter().any(|c: &Case| c.name == name) {
+            return Err(top.error(
+                "cases",
+                "name",
+                format!("two cases are called '{name}': give each a distinct name"),
+            ));
+        }
+        let here = Place {
+            file: path,
+            text: &text,
+            from: *from,
+            case: if file.cases.is_empty() { "" } else { &name },
+        };
+        let sections = [
+            Written {
+                place: top,
+                section: "set",
+                map: &file.set,
+            },
+            Written {
+                place: here,
+                section: "set",
+                map: &case.set,
+            },
+            Written {
+                place: here,
+                section: "sweep",
+                map: &case.sweep,
+            },
+            Written {
+                place: top,
+                section: "sweep",
+                map: &file.sweep,
+            },
+            Written {
+                place: here,
+                section: "zip",
+                map: &case.zip,
+            },
+            Written {
+                place: top,
+                section: "zip",
+                map: &file.zip,
+            },
+        ];
+        let (names, case_runs) = expand(k, &base, &sections)?;
+        for n in names {
+            if !parameters.contains(&n) {
+                parameters.push(n);
+            }
+        }
+        runs.extend(case_runs);
+        cases.push(Case {
+            name,
+            base,
+            errors: case.errors.clone(),
+            against_finest: case.against_finest.clone(),
+        });
+    }
+    if let Some(conv) = &file.convergence
+        && !parameters.contains(&conv.along)
+    {
+        return Err(top.error(
+            "convergence",
+            "along",
+            format!(
+                "'{}' is not a swept parameter of this experiment",
+                conv.along
+            ),
+        ));
+    }
+    Ok(Experiment {
+        file: path.to_path_buf(),
+        cases,
+        parameters,
+        runs,
+        convergence: file.convergence,
+    })
+}
+
+/// The parameters one section writes, checked against the parameter tree of `base`.
+fn parameters_of<'a>(
+    tree: &Value,
+    base: &Path,
+    w: &'a Written<'a>,
+) -> Result<Vec<Parameter<'a>>, ConfigError> {
+    let mut out = vec![];
+    for (k, v) in w.map {
         let name = k
             .as_str()
             .ok_or_else(|| {
-                error(
-                    path,
-                    &text,
-                    section,
+                w.place.error(
+                    w.section,
                     "",
                     format!("parameter {k:?} is not a dotted path"),
                 )
             })?
             .to_string();
-        match at(&tree, &name) {
-            Some(v) if !v.is_mapping() => Ok(name),
-            Some(_) => Err(error(
-                path,
-                &text,
-                section,
+        if at(tree, &name).is_some_and(Value::is_mapping) {
+            return Err(w.place.error(
+                w.section,
                 &name,
                 format!("'{name}' is a section, not a parameter"),
-            )),
-            None => Err(error(
-                path,
-                &text,
-                section,
+            ));
+        }
+        let sample = match v {
+            Value::Sequence(s) if w.section != "set" => s.first().unwrap_or(v),
+            v => v,
+        };
+        if !is_parameter(tree, &name, sample) {
+            return Err(w.place.error(
+                w.section,
                 &name,
                 format!("unknown parameter '{name}' (not in {})", base.display()),
-            )),
+            ));
         }
-    };
-    let list = |section: &str, name: &str, v: &Value| -> Result<Vec<Value>, ConfigError> {
-        match v {
-            Value::Sequence(s) if !s.is_empty() => Ok(s.clone()),
-            _ => Err(error(
-                path,
-                &text,
-                section,
-                name,
-                "give a non-empty list of values".into(),
-            )),
-        }
-    };
-    let mut fixed = vec![];
-    for (k, v) in &file.set {
-        fixed.push((key_of("set", k)?, v.clone()));
-    }
-    let mut cartesian = vec![];
-    for (k, v) in &file.sweep {
-        let name = key_of("sweep", k)?;
-        cartesian.push((name.clone(), list("sweep", &name, v)?));
-    }
-    let mut zipped = vec![];
-    for (k, v) in &file.zip {
-        let name = key_of("zip", k)?;
-        zipped.push((name.clone(), list("zip", &name, v)?));
-    }
-    if let Some((first, values)) = zipped.first() {
-        for (name, other) in &zipped[1..] {
-            if other.len() != values.len() {
-                return Err(error(
-                    path,
-                    &text,
-                    "zip",
-                    name,
-                    format!(
-                        "{} values, but {first} has {}: zipped lists go together and need one length",
-                        other.len(),
-                        values.len()
-                    ),
+        let values = match (w.section, v) {
+            ("set", v) => vec![v.clone()],
+            (_, Value::Sequence(s)) if !s.is_empty() => s.clone(),
+            _ => {
+                return Err(w.place.error(
+                    w.section,
+                    &name,
+                    "give a non-empty list of values".into(),
                 ));
             }
+        };
+        out.push(Parameter {
+            name,
+            values,
+            written: w,
+        });
+    }
+    Ok(out)
+}
+
+/// One value of a run: the parameter, the value, where it was written.
+type Cell<'a> = (String, Value, &'a Written<'a>);
+
+/// The runs of case `case` (base pipeline `base`) with the overrides of `sections`
+/// (two `set`, two `sweep`, two `zip`, in that order); the swept parameter names too.
+fn expand(
+    case: usize,
+    base: &Path,
+    sections: &[Written; 6],
+) -> Result<(Vec<String>, Vec<Run>), ConfigError> {
+    let base_config = super::load(base)?;
+    // The full parameter tree, defaults filled in: every sweepable path is a leaf of it.
+    let tree = serde_yaml::to_value(&base_config)
+        .map_err(|e| ConfigError::whole(sections[0].place.file, e.to_string()))?;
+    let mut fixed = vec![];
+    for w in &sections[0..2] {
+        fixed.extend(parameters_of(&tree, base, w)?);
+    }
+    let mut cartesian = vec![];
+    for w in &sections[2..4] {
+        cartesian.extend(parameters_of(&tree, base, w)?);
+    }
+    let mut zips: Vec<Vec<Parameter>> = vec![];
+    for w in &sections[4..6] {
+        let zipped = parameters_of(&tree, base, w)?;
+        if let Some(first) = zipped.first() {
+            for other in &zipped[1..] {
+                if other.values.len() != first.values.len() {
+                    return Err(w.place.error(
+                        "zip",
+                        &other.name,
+                        format!(
+                            "{} values, but {} has {}: zipped lists go together and need one length",
+                            other.values.len(),
+                            first.name,
+                            first.values.len()
+                        ),
+                    ));
+                }
+            }
+            zips.push(zipped);
         }
     }
-    // Rows: the cartesian product, last parameter fastest, then each zipped row.
-    let mut rows: Vec<Vec<(String, Value, &str)>> = vec![vec![]];
-    for (name, values) in &cartesian {
+    let swept: Vec<&Parameter> = cartesian.iter().chain(zips.iter().flatten()).collect();
+    for (k, p) in swept.iter().enumerate() {
+        if swept[..k].iter().any(|q| q.name == p.name) {
+            return Err(p.written.place.error(
+                p.written.section,
+                &p.name,
+                format!("'{}' is swept twice", p.name),
+            ));
+        }
+    }
+    // Rows: the cartesian product, last parameter fastest, then each zipped row of
+    // each zip section.
+    let mut rows: Vec<Vec<Cell>> = vec![vec![]];
+    for p in &cartesian {
         rows = rows
             .into_iter()
             .flat_map(|row| {
-                values.iter().map(move |v| {
+                p.values.iter().map(move |v| {
                     let mut r = row.clone();
-                    r.push((name.clone(), v.clone(), "sweep"));
+                    r.push((p.name.clone(), v.clone(), p.written));
                     r
                 })
             })
             .collect();
     }
-    if let Some((_, first)) = zipped.first() {
+    for zipped in &zips {
+        let len = zipped[0].values.len();
         rows = rows
             .into_iter()
             .flat_map(|row| {
-                let zipped = &zipped;
-                (0..first.len()).map(move |i| {
+                (0..len).map(move |i| {
                     let mut r = row.clone();
                     r.extend(
                         zipped
                             .iter()
-                            .map(|(n, vs)| (n.clone(), vs[i].clone(), "zip")),
+                            .map(|p| (p.name.clone(), p.values[i].clone(), p.written)),
                     );
                     r
                 })
@@ -207,20 +535,23 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, ConfigError> {
     }
     let mut runs = vec![];
     for row in rows {
-        let all: Vec<(String, Value, &str)> = fixed
+        let all: Vec<Cell> = fixed
             .iter()
-            .map(|(n, x)| (n.clone(), x.clone(), "set"))
+            .map(|p| (p.name.clone(), p.values[0].clone(), p.written))
             .chain(row.iter().cloned())
             .collect();
         let mut v = tree.clone();
         for (name, value, _) in &all {
-            *slot(&mut v, name).expect("checked above") = value.clone();
+            assert!(put(&mut v, name, value.clone()), "checked above");
         }
-        // The value a complaint about `field` is most likely about, and its section.
-        let culprit = |field: &str| -> (&str, String) {
+        // The value a complaint about `field` is most likely about, and where it is.
+        let culprit = |field: &str| -> (&Written, String) {
             all.iter()
+                .rev()
                 .find(|(n, _, _)| field.contains(n.as_str()))
-                .map_or(("sweep", field.to_string()), |(n, _, s)| (*s, n.clone()))
+                .map_or((&sections[2], field.to_string()), |(n, _, w)| {
+                    (*w, n.clone())
+                })
         };
         let described = row
             .iter()
@@ -232,40 +563,25 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, ConfigError> {
             .join(", ");
         let config: PipelineConfig = serde_yaml::from_value(v).map_err(|e| {
             let why = e.to_string();
-            let (section, name) = culprit(&why);
-            error(
-                path,
-                &text,
-                section,
-                &name,
-                format!("run with {described}: {why}"),
-            )
+            let (w, name) = culprit(&why);
+            w.place
+                .error(w.section, &name, format!("run with {described}: {why}"))
         })?;
         validate::check(&config).map_err(|(field, message)| {
-            let (section, name) = culprit(&field);
-            error(
-                path,
-                &text,
-                section,
+            let (w, name) = culprit(&field);
+            w.place.error(
+                w.section,
                 &name,
                 format!("run with {described}: {field}: {message}"),
             )
         })?;
         runs.push(Run {
+            case,
             values: row.into_iter().map(|(n, x, _)| (n, x)).collect(),
             config,
         });
     }
-    Ok(Experiment {
-        file: path.to_path_buf(),
-        base,
-        parameters: cartesian
-            .iter()
-            .chain(&zipped)
-            .map(|(n, _)| n.clone())
-            .collect(),
-        runs,
-    })
+    Ok((swept.iter().map(|p| p.name.clone()).collect(), runs))
 }
 
 #[cfg(test)]
@@ -300,6 +616,82 @@ mod tests {
         assert_eq!((r.config.impact.v0, r.config.impact.t_end), (2000.0, 1e-9));
         assert_eq!(x.runs[11].config.geometry.phi, 0.2);
         assert_eq!(x.runs[0].config.impact.cfl, 0.3, "defaults stay filled in");
+        // A field left out of the serialised defaults is sweepable all the same.
+        let e = write(
+            dir.path(),
+            "e.yaml",
+            "base: base.yaml\nzip:\n  impact.scheme.kind: [contact, monaghan]\n  impact.scheme.alpha: [1.0, 0.5]\n",
+        );
+        let x = load_experiment(&e).unwrap();
+        assert_eq!(
+            x.runs[1].config.impact.scheme.kind,
+            crate::config::params::SchemeKind::Monaghan
+        );
+        assert_eq!(x.runs[1].config.impact.scheme.alpha, 0.5);
+    }
+
+    #[test]
+    fn cases_take_the_top_level_sweep_and_errors_name_their_case_line() {
+        let dir = tempfile::tempdir().unwrap();
+        write(dir.path(), "base.yaml", BASE);
+        write(
+            dir.path(),
+            "other.yaml",
+            &BASE.replace("phi: 0.3", "phi: 0.2"),
+        );
+        let text = "cases:\n  - base: base.yaml\n    sweep:\n      geometry.particles_per_diameter: [4, 8]\n    errors: [l1_error_density]\n  - name: second\n    base: other.yaml\n    set: {relax.p0: 0.0}\n    sweep:\n      geometry.seed: [1, 2, 3]\nzip:\n  impact.v0: [1000, 2000]\nconvergence: {along: geometry.particles_per_diameter}\n";
+        let e = write(dir.path(), "e.yaml", text);
+        let x = load_experiment(&e).unwrap();
+        let names: Vec<&str> = x.cases.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names, ["base", "second"]);
+        assert_eq!(x.cases[0].errors, ["l1_error_density"]);
+        assert_eq!(x.runs.len(), 2 * 2 + 3 * 2);
+        assert_eq!(
+            x.parameters,
+            [
+                "geometry.particles_per_diameter",
+                "impact.v0",
+                "geometry.seed"
+            ]
+        );
+        let r = &x.runs[7];
+        assert_eq!(r.case, 1);
+        assert_eq!(r.config.geometry.phi, 0.2);
+        assert_eq!((r.config.geometry.seed, r.config.impact.v0), (2, 2000.0));
+        assert!(r.value("geometry.particles_per_diameter").is_none());
+        assert_eq!(
+            x.convergence.unwrap().along,
+            "geometry.particles_per_diameter"
+        );
+        // A bad value in the second case names that case and its own line.
+        let e = write(
+            dir.path(),
+            "e.yaml",
+            &text.replace(
+                "seed: [1, 2, 3]",
+                "seed: [1, 2, 3]\n      geometry.phi: [0.9]",
+            ),
+        );
+        let err = load_experiment(&e).unwrap_err();
+        assert_eq!(err.line, Some(11), "{err}");
+        assert!(err.to_string().contains("case second"), "{err}");
+        let e = write(
+            dir.path(),
+            "e.yaml",
+            &text.replace(
+                "along: geometry.particles_per_diameter",
+                "along: geometry.phi",
+            ),
+        );
+        let err = load_experiment(&e).unwrap_err();
+        assert!(err.to_string().contains("not a swept parameter"), "{err}");
+        let e = write(dir.path(), "e.yaml", "sweep: {geometry.phi: [0.1]}\n");
+        assert!(
+            load_experiment(&e)
+                .unwrap_err()
+                .to_string()
+                .contains("names a base pipeline")
+        );
     }
 
     #[test]

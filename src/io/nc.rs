@@ -83,6 +83,14 @@ pub fn read_column(path: &Path, name: &str) -> Result<Vec<f64>, String> {
     values(&open(path)?, path, name)
 }
 
+/// Length of dimension `name` of a file.
+pub fn dimension_length(path: &Path, name: &str) -> Result<usize, String> {
+    open(path)?
+        .dimension(name)
+        .map(|d| d.len())
+        .ok_or_else(|| format!("{}: no dimension '{name}'", path.display()))
+}
+
 /// Numeric global attribute `name` of a file (a number, or text that parses as one).
 pub fn read_number(path: &Path, name: &str) -> Result<f64, String> {
     let f = open(path)?;

@@ -1,6 +1,7 @@
 //! Scene builders and measurements shared by the physics tests.
 #![allow(dead_code)]
 
+pub mod process;
 pub mod spheres;
 
 use mesoshock::physics::exact_riemann::{GasState, l1_error, sod};

@@ -1,0 +1,51 @@
+# Speed against accuracy (issue 5): every exact case at several resolutions with each
+# scheme, the same particles and the same time-step rule (CFL 0.3) for all of them.
+#
+# Lines: contact SPH first order; second order with minmod; second order with van Leer
+# (both with the shock switch); and the baseline, standard SPH with Monaghan artificial
+# viscosity (alpha 1, beta 2). Each case is a file of experiments/validation/ (or the
+# default pipeline), swept over particles per D; its charted errors are the analysis'
+# L1 errors against the exact solution and the relative errors of the post-shock state
+# and the shock. The 3D suspension is the default pipeline's scene: its water plateau
+# against the Hugoniot, and its transmitted shock speed and the aspect ratio of the
+# shocked spheres against the finest run of the same scheme (they have no exact value).
+# Its relaxation length is not charted: in this scene the zone still fills the whole
+# shocked suspension when the first reflection arrives (a lower bound only), and a scene
+# where it ends inside (experiments/paper.yaml, 80 000 particles at 5 per D) costs
+# about 7 min per run, too much for a sweep of resolutions and schemes on 2 cores.
+#
+# `mesoshock study experiments/convergence.yaml` writes, into
+# artifacts/studies/convergence/: summary.{csv,nc} (every run, with its cost:
+# particles, steps, particle-steps, the impact's wall time), convergence.{csv,nc} (one
+# row per charted point, with the observed order of its line) and
+# convergence_<case>.{png,svg}: error against particle-steps, log-log, one line per
+# scheme. Adding a resolution to a list computes only that resolution. About 25 min on
+# 2 cores, most of it the 3D case at 8 per D.
+cases:
+  - name: water-wall
+    base: validation/water-wall.yaml
+    sweep: {geometry.particles_per_diameter: [5, 10, 20, 40, 80]}
+    errors: [l1_error_density, l1_error_velocity, l1_error_pressure, fluid_pressure,
+             fluid_shock_speed]
+  - name: water-gold
+    base: validation/water-gold.yaml
+    sweep: {geometry.particles_per_diameter: [5, 10, 20, 40]}
+    errors: [l1_error_density, l1_error_velocity, l1_error_pressure, mixture_pressure,
+             mixture_shock_speed]
+  - name: sod
+    base: validation/sod.yaml
+    sweep: {geometry.particles_per_diameter: [2, 4, 8, 16]}
+    errors: [l1_error_density, l1_error_velocity, l1_error_pressure, star_pressure,
+             shock_position]
+  - name: suspension-3d
+    base: ../pipeline.yaml
+    sweep: {geometry.particles_per_diameter: [4, 6, 8]}
+    errors: [fluid_pressure]
+    against_finest: [mixture_shock_speed_simulated, aspect_ratio_behind]
+zip:
+  impact.scheme.kind: [contact, contact, contact, monaghan]
+  impact.scheme.order: [first, second, second, first]
+  impact.scheme.limiter: [minmod, minmod, van_leer, minmod]
+convergence:
+  along: geometry.particles_per_diameter
+  labels: [contact 1st order, contact 2nd minmod, contact 2nd van Leer, Monaghan AV]

@@ -1,0 +1,353 @@
+//! Convergence of a study: for every case, every charted quantity and every line (one
+//! combination of the swept values other than the resolution, i.e. one scheme), the
+//! error at each resolution beside the run's cost, and the observed order. It reads
+//! only the study's summary, so `figures` redraws it from the cache; the charts (error
+//! against particle-steps, log-log) let a user read off which scheme reaches a wanted
+//! accuracy at the lowest cost.
+
+use crate::config::experiment::{Convergence, Experiment};
+use crate::io::results::{Column, write_results};
+use crate::io::schema::VarSpec;
+use crate::study::Summary;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// One run on a line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Point {
+    /// Value of the resolution parameter.
+    pub resolution: f64,
+    /// Particles times time steps of the impact.
+    pub particle_steps: f64,
+    /// Wall time of the impact when it was computed, s.
+    pub wall_time: f64,
+    /// The error (see [`Line::quantity`]).
+    pub error: f64,
+}
+
+/// The error of one quantity over the resolutions of one scheme in one case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Line {
+    /// The case.
+    pub case: String,
+    /// The line's label (the scheme).
+    pub label: String,
+    /// The charted quantity: an analysis error itself (`l1_error_pressure`), the
+    /// relative difference of a comparison from its exact value (`fluid_pressure`), or
+    /// of a result from the finest run of the line (`... vs finest`).
+    pub quantity: String,
+    /// The runs, coarsest first; the finest is left out for a quantity measured
+    /// against it.
+    pub points: Vec<Point>,
+    /// -d ln(error) / d ln(resolution), least squares over the points with a positive
+    /// finite error; NaN with fewer than two.
+    pub order: f64,
+}
+
+/// Every line of `exp`'s convergence charts from its `summary`; empty without a
+/// `convergence` section.
+pub fn lines(exp: &Experiment, summary: &Summary) -> Vec<Line> {
+    let Some(spec) = &exp.convergence else {
+        return vec![];
+    };
+    let along = summary
+        .parameters
+        .iter()
+        .position(|p| *p == spec.along)
+        .expect("the experiment checked that `along` is swept");
+    // The line of each row: its swept values other than the resolution.
+    let key = |k: usize| -> Vec<String> {
+        let values = &summary.rows[k].values;
+        (0..values.len())
+            .filter(|&p| p != along)
+            .map(|p| values[p].clone())
+            .collect()
+    };
+    let mut keys: Vec<Vec<String>> = vec![];
+    for k in 0..summary.rows.len() {
+        let key = key(k);
+        if !keys.contains(&key) {
+            keys.push(key);
+        }
+    }
+    let column = |name: &str| summary.column(name);
+    let [steps, wall] = ["particle_steps", "impact_wall_time"].map(column);
+    let resolution: Vec<f64> = summary
+        .rows
+        .iter()
+        .map(|r| r.values[along].parse().unwrap_or(f64::NAN))
+        .collect();
+    let mut out = vec![];
+    for (c, case) in exp.cases.iter().enumerate() {
+        let in_case: Vec<usize> = (0..summary.rows.len())
+            .filter(|&k| exp.runs[k].case == c)
+            .collect();
+        for (l, line_key) in keys.iter().enumerate() {
+            let mut rows: Vec<usize> = in_case
+                .iter()
+                .copied()
+                .filter(|&k| key(k) == *line_key)
+                .collect();
+            if rows.is_empty() {
+                continue;
+            }
+            rows.sort_by(|&a, &b| resolution[a].total_cmp(&resolution[b]));
+            let label = label(spec, l, line_key);
+            let point = |k: usize, error: f64| Point {
+                resolution: resolution[k],
+                particle_steps: steps[k],
+                wall_time: wall[k],
+                error,
+            };
+            for quantity in &case.errors {
+                let relative = format!("{quantity}_relative_difference");
+                let values = if summary.columns().contains(quantity) {
+                    column(quantity)
+                } else {
+                    column(&relative)
+                };
+                let points = rows.iter().map(|&k| point(k, values[k].abs())).collect();
+                out.push(Line::new(&case.name, &label, quantity, points));
+            }
+            let finest = *rows.last().expect("not empty");
+            for quantity in &case.against_finest {
+                let values = column(quantity);
+                let reference = values[finest];
+                let points = rows[..rows.len() - 1]
+                    .iter()
+                    .map(|&k| point(k, ((values[k] - reference) / reference).abs()))
+                    .collect();
+                out.push(Line::new(
+                    &case.name,
+                    &label,
+                    &format!("{quantity} vs finest"),
+                    points,
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// Label `l` of the spec, else the line's values joined.
+fn label(spec: &Convergence, l: usize, values: &[String]) -> String {
+    spec.labels.get(l).cloned().unwrap_or_else(|| {
+        values
+            .iter()
+            .filter(|v| !v.is_empty())
+            .cloned()
+            .collect::<Vec<_>>()
+            .join(" ")
+    })
+}
+
+impl Line {
+    fn new(case: &str, label: &str, quantity: &str, points: Vec<Point>) -> Self {
+        let order = observed_order(&points);
+        Self {
+            case: case.into(),
+            label: label.into(),
+            quantity: quantity.into(),
+            points,
+            order,
+        }
+    }
+}
+
+/// The least-squares slope of ln(error) over ln(resolution), negated, over the points
+/// with a positive finite error and resolution; NaN with fewer than two distinct ones.
+pub fn observed_order(points: &[Point]) -> f64 {
+    let xy: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.error > 0.0 && p.error.is_finite() && p.resolution > 0.0)
+        .map(|p| (p.resolution.ln(), p.error.ln()))
+        .collect();
+    let n = xy.len() as f64;
+    if xy.len() < 2 {
+        return f64::NAN;
+    }
+    let (mx, my) = (
+        xy.iter().map(|p| p.0).sum::<f64>() / n,
+        xy.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxx: f64 = xy.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = xy.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    if sxx == 0.0 {
+        return f64::NAN;
+    }
+    -sxy / sxx
+}
+
+/// The points as CSV, one row per (case, line, quantity, resolution).
+pub fn points_csv(lines: &[Line], along: &str) -> String {
+    let mut out = format!(
+        "case,line,quantity,{along},particle_steps,impact_wall_time,error,observed_order\n"
+    );
+    for l in lines {
+        for p in &l.points {
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{:e},{:e},{:e},{:.3}",
+                l.case,
+                l.label,
+                l.quantity,
+                p.resolution,
+                p.particle_steps,
+                p.wall_time,
+                p.error,
+                l.order
+            );
+        }
+    }
+    out
+}
+
+/// A plain-text table of the lines: case, quantity, line, observed order, and the
+/// error and cost of the finest point.
+pub fn orders_table(lines: &[Line]) -> String {
+    let mut out = format!(
+        "  {:<12} {:<34} {:<26} {:>6} {:>12} {:>12}\n",
+        "case", "quantity", "line", "order", "finest err", "part-steps"
+    );
+    for l in lines {
+        let last = l.points.last();
+        let _ = writeln!(
+            out,
+            "  {:<12} {:<34} {:<26} {:>6.2} {:>12.3e} {:>12.3e}",
+            l.case,
+            l.quantity,
+            l.label,
+            l.order,
+            last.map_or(f64::NAN, |p| p.error),
+            last.map_or(f64::NAN, |p| p.particle_steps)
+        );
+    }
+    out
+}
+
+/// Write convergence.csv and convergence.nc into `dir`. In the NetCDF file the case,
+/// line and quantity of a point are indices into the comma-separated names stored as
+/// global attributes `cases`, `lines` and `quantities`.
+pub fn write(lines: &[Line], along: &str, dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let csv = dir.join("convergence.csv");
+    std::fs::write(&csv, points_csv(lines, along))
+        .map_err(|e| format!("{}: {e}", csv.display()))?;
+    let names = |get: &dyn Fn(&Line) -> &str| {
+        let mut out: Vec<String> = vec![];
+        for l in lines {
+            if !out.iter().any(|n| n == get(l)) {
+                out.push(get(l).into());
+            }
+        }
+        out
+    };
+    let cases = names(&|l| &l.case);
+    let labels = names(&|l| &l.label);
+    let quantities = names(&|l| &l.quantity);
+    let index = |names: &[String], n: &str| names.iter().position(|x| x == n).unwrap() as f64;
+    let mut data: [Vec<f64>; 8] = Default::default();
+    for l in lines {
+        for p in &l.points {
+            for (k, v) in [
+                index(&cases, &l.case),
+                index(&labels, &l.label),
+                index(&quantities, &l.quantity),
+                p.resolution,
+                p.particle_steps,
+                p.wall_time,
+                p.error,
+                l.order,
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                data[k].push(v);
+            }
+        }
+    }
+    let specs = [
+        ("case", "1", "index into the global attribute cases"),
+        (
+            "line",
+            "1",
+            "index into the global attribute lines (schemes)",
+        ),
+        (
+            "quantity",
+            "1",
+            "index into the global attribute quantities",
+        ),
+        ("resolution", "1", "value of the swept resolution parameter"),
+        ("particle_steps", "1", "particles times impact time steps"),
+        (
+            "impact_wall_time",
+            "s",
+            "wall time of the impact when computed",
+        ),
+        (
+            "error",
+            "1",
+            "error of the quantity (L1 errors in SI units)",
+        ),
+        (
+            "observed_order",
+            "1",
+            "fitted convergence order of the line",
+        ),
+    ];
+    let columns: Vec<Column> = specs
+        .iter()
+        .zip(&data)
+        .map(|(&(name, units, long_name), data)| Column {
+            spec: VarSpec {
+                name,
+                units,
+                long_name,
+            },
+            dims: &["point"],
+            data,
+        })
+        .collect();
+    let [cases, labels, quantities] = [cases, labels, quantities].map(|n| n.join(","));
+    write_results(
+        &dir.join("convergence.nc"),
+        &[("point", data[0].len())],
+        &[
+            ("stage", "convergence"),
+            ("resolution_parameter", along),
+            ("cases", &cases),
+            ("lines", &labels),
+            ("quantities", &quantities),
+        ],
+        &[],
+        &columns,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn points(errors: &[(f64, f64)]) -> Vec<Point> {
+        errors
+            .iter()
+            .map(|&(resolution, error)| Point {
+                resolution,
+                particle_steps: resolution * resolution,
+                wall_time: 1.0,
+                error,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn order_of_an_exact_power_law_and_of_degenerate_lines() {
+        let p = points(&[(10.0, 3.0), (20.0, 0.75), (40.0, 0.1875)]);
+        assert!((observed_order(&p) - 2.0).abs() < 1e-12);
+        let p = points(&[(10.0, 3.0), (20.0, 0.0), (40.0, f64::NAN), (80.0, 1.5)]);
+        assert!((observed_order(&p) - 1.0 / 3.0).abs() < 1e-12);
+        assert!(observed_order(&points(&[(10.0, 1.0)])).is_nan());
+        assert!(observed_order(&points(&[(10.0, 1.0), (10.0, 2.0)])).is_nan());
+    }
+}
