@@ -19,8 +19,8 @@
 # particles, steps, particle-steps, the impact's wall time), convergence.{csv,nc} (one
 # row per charted point, with the observed order of its line) and
 # convergence_<case>.{png,svg}: error against particle-steps, log-log, one line per
-# scheme. Adding a resolution to a list computes only that resolution. About 25 min on
-# 2 cores, most of it the 3D case at 8 per D.
+# scheme. Adding a resolution to a list computes only that resolution. About 35 min on
+# 2 cores, most of it the 3D case at 10 per D.
 cases:
   - name: water-wall
     base: validation/water-wall.yaml
@@ -39,7 +39,7 @@ cases:
              shock_position]
   - name: suspension-3d
     base: ../pipeline.yaml
-    sweep: {geometry.particles_per_diameter: [4, 6, 8]}
+    sweep: {geometry.particles_per_diameter: [4, 6, 8, 10]}
     errors: [fluid_pressure]
     against_finest: [mixture_shock_speed_simulated, aspect_ratio_behind]
 zip:

@@ -40,7 +40,8 @@ pub struct Line {
     /// against it.
     pub points: Vec<Point>,
     /// -d ln(error) / d ln(resolution), least squares over the points with a positive
-    /// finite error; NaN with fewer than two.
+    /// finite error; NaN with fewer than two (three against the finest run, whose
+    /// differences overstate the order: the finest run's own error is left out).
     pub order: f64,
 }
 
@@ -107,7 +108,7 @@ pub fn lines(exp: &Experiment, summary: &Summary) -> Vec<Line> {
                     column(&relative)
                 };
                 let points = rows.iter().map(|&k| point(k, values[k].abs())).collect();
-                out.push(Line::new(&case.name, &label, quantity, points));
+                out.push(Line::new(&case.name, &label, quantity, points, 2));
             }
             let finest = *rows.last().expect("not empty");
             for quantity in &case.against_finest {
@@ -117,11 +118,14 @@ pub fn lines(exp: &Experiment, summary: &Summary) -> Vec<Line> {
                     .iter()
                     .map(|&k| point(k, ((values[k] - reference) / reference).abs()))
                     .collect();
+                // Against the finest run the last difference is too small (its own
+                // error is left out), so the order wants three points at least.
                 out.push(Line::new(
                     &case.name,
                     &label,
                     &format!("{quantity} vs finest"),
                     points,
+                    3,
                 ));
             }
         }
@@ -142,8 +146,17 @@ fn label(spec: &Convergence, l: usize, values: &[String]) -> String {
 }
 
 impl Line {
-    fn new(case: &str, label: &str, quantity: &str, points: Vec<Point>) -> Self {
-        let order = observed_order(&points);
+    /// A line whose order is fitted when it has at least `fit_from` usable points.
+    fn new(case: &str, label: &str, quantity: &str, points: Vec<Point>, fit_from: usize) -> Self {
+        let usable = points
+            .iter()
+            .filter(|p| p.error > 0.0 && p.error.is_finite())
+            .count();
+        let order = if usable >= fit_from {
+            observed_order(&points)
+        } else {
+            f64::NAN
+        };
         Self {
             case: case.into(),
             label: label.into(),

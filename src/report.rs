@@ -340,7 +340,11 @@ pub fn convergence_figures(lines: &[Line], dir: &Path) -> Result<Vec<PathBuf>, S
                     .iter()
                     .filter(|l| l.case == case && l.quantity == *q)
                     .map(|l| Series {
-                        label: format!("{} (order {:.2})", l.label, l.order),
+                        label: if l.order.is_finite() {
+                            format!("{} (order {:.2})", l.label, l.order)
+                        } else {
+                            format!("{} (order n/a)", l.label)
+                        },
                         x: l.points.iter().map(|p| p.particle_steps).collect(),
                         y: l.points.iter().map(|p| p.error).collect(),
                     })
@@ -370,7 +374,12 @@ fn quantity_label(q: &str) -> String {
         "l1_error_density" => "L1 error of density (kg/m3)".into(),
         "l1_error_velocity" => "L1 error of u_x (m/s)".into(),
         "l1_error_pressure" => "L1 error of pressure (Pa)".into(),
-        q if q.ends_with(" vs finest") => format!("|rel. diff.| of {q}"),
-        q => format!("|rel. error| of {q}"),
+        q => {
+            let (name, against) = match q.strip_suffix(" vs finest") {
+                Some(name) => (name.trim_end_matches("_simulated"), "rel. to finest"),
+                None => (q, "rel. error"),
+            };
+            format!("{} ({against})", name.replace('_', " "))
+        }
     }
 }
