@@ -121,7 +121,7 @@ fn errors_fall_with_resolution_and_a_new_resolution_computes_only_itself() {
     );
 
     // One more Sod resolution: two impacts (one per scheme), nothing else.
-    std::fs::write(d.join("convergence.yaml"), experiment("[2, 4, 8, 16]")).unwrap();
+    std::fs::write(d.join("convergence.yaml"), experiment("[2, 3, 4, 8]")).unwrap();
     let (code, out, err) = mesoshock(d, &["study", "convergence.yaml", "--threads", "2"]);
     assert_eq!(code, 0, "{out}\n{err}");
     assert_eq!(impacts(d), 14);

@@ -276,6 +276,24 @@ impl MonaghanFormName {
     }
 }
 
+/// The energy equation's share of a pair's work by name (contact SPH).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EnergySplitName {
+    /// At the contact velocity u* (the seed's equation).
+    #[default]
+    Star,
+    /// At the centred pair velocity, as the density rate: each particle's energy follows
+    /// its own volume change.
+    Centred,
+}
+
+impl EnergySplitName {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
 /// Scheme options. The scheme kind and the Monaghan options are left out of the
 /// serialised form while they hold their defaults, so the keys of files written before
 /// the baseline existed are what they were (and `alpha: 1` keys as no alpha at all).
@@ -294,6 +312,10 @@ pub struct SchemeParams {
     /// Shock switch (contact SPH, second order).
     #[serde(default = "yes")]
     pub shock_switch: bool,
+    /// The energy equation's share of each pair's work (contact SPH); left out of the
+    /// serialised form at its default, so older files keep their keys.
+    #[serde(default, skip_serializing_if = "EnergySplitName::is_default")]
+    pub energy: EnergySplitName,
     /// Linear artificial-viscosity coefficient (Monaghan only), >= 0.
     #[serde(default = "alpha", skip_serializing_if = "is_alpha")]
     pub alpha: f64,
@@ -312,6 +334,7 @@ impl Default for SchemeParams {
             order: OrderName::First,
             limiter: LimiterName::Minmod,
             shock_switch: true,
+            energy: EnergySplitName::Star,
             alpha: alpha(),
             beta: beta(),
             form: MonaghanFormName::Volume,

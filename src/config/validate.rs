@@ -1,8 +1,8 @@
 //! The physical checks serde cannot make. Each returns the dotted field and the reason.
 
 use super::params::{
-    LimiterName, MaterialKind, MaterialSpec, MonaghanFormName, OrderName, PipelineConfig,
-    SchemeKind, SchemeParams, resolve,
+    EnergySplitName, LimiterName, MaterialKind, MaterialSpec, MonaghanFormName, OrderName,
+    PipelineConfig, SchemeKind, SchemeParams, resolve,
 };
 use crate::physics::eos::Eos;
 use crate::physics::material::Material;
@@ -215,6 +215,11 @@ fn scheme(s: &SchemeParams) -> Result<(), Problem> {
                     "the slope limiter",
                 ),
                 ("shock_switch", !s.shock_switch, "the shock switch"),
+                (
+                    "energy",
+                    s.energy != EnergySplitName::Star,
+                    "the energy split",
+                ),
             ] {
                 if given {
                     return fail(

@@ -15,7 +15,8 @@ use super::progress::Progress;
 use super::series::SeriesRecorder;
 use super::{as_pairs, output_attributes, scene};
 use crate::config::{
-    ImpactParams, LimiterName, MonaghanFormName, OrderName, PipelineConfig, SchemeKind,
+    EnergySplitName, ImpactParams, LimiterName, MonaghanFormName, OrderName, PipelineConfig,
+    SchemeKind,
 };
 use crate::engine::stage::{Stage, StageContext};
 use crate::engine::store::hash_file;
@@ -26,7 +27,8 @@ use crate::physics::mixture::contact_time;
 use crate::sph::Vector;
 use crate::sph::particles::State;
 use crate::sph::scheme::{
-    ContactConfig, ContactSph, Limiter, MonaghanConfig, MonaghanForm, MonaghanSph, Order, Scheme,
+    ContactConfig, ContactSph, EnergySplit, Limiter, MonaghanConfig, MonaghanForm, MonaghanSph,
+    Order, Scheme,
 };
 use crate::sph::solver::{Integrator, Observer, Solver, StepReport};
 use crate::sph::timestep::TimeStepRule;
@@ -189,6 +191,10 @@ impl ImpactStage {
                     LimiterName::VanLeer => Limiter::VanLeer,
                 },
                 shock_switch: s.shock_switch,
+                energy: match s.energy {
+                    EnergySplitName::Star => EnergySplit::Star,
+                    EnergySplitName::Centred => EnergySplit::Centred,
+                },
                 ..ContactConfig::default()
             })),
             SchemeKind::Monaghan => Box::new(MonaghanSph::new(MonaghanConfig {

@@ -22,6 +22,18 @@
 //!
 //! Together: water 12.34 GPa (+0.1 %) in 1D and as a 3D column, shock speed 4161 m/s,
 //! gold 175.9 GPa, water onto gold within 0.1 %.
+//!
+//! A third option, off by default: [`EnergySplit::Centred`]. With the centred density
+//! rate, the seed's energy equation (P* u*) hands a pair's work to its two particles in
+//! other shares than the volumes they change by, so a particle's internal energy no
+//! longer follows its own P dV: in the sheared, jetting water between gold spheres it
+//! is pumped up in some particles (+8 MJ/kg) and driven far below zero in others
+//! (-15 MJ/kg), and gold compressed with falling energy reaches the seed EOS's
+//! imaginary sound speed (paper.yaml failed so at 5.94 ns). Closing the energy equation
+//! with the same centred velocity, P* (u_i + u_j)/2, gives each particle P* times its
+//! own volume change (de_i = P*/rho_i^2 drho_i, pair by pair) and still conserves total
+//! energy pair by pair (the two shares add up to the pair's work P* (u_j - u_i)).
+//! tests/energy_split.rs measures both.
 //! Each pair is solved in one canonical orientation (lower index on the left) and read
 //! from both ends, so both particles see bit-identical (u*, P*): momentum and energy
 //! cancel pairwise up to the rounding of the prefactors.
@@ -56,6 +68,18 @@ pub enum DensityRate {
     Contact,
 }
 
+/// How a pair's work is shared between its two particles in the energy equation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum EnergySplit {
+    /// dE_i = (2 / rho_i) sum_j V_j P* u* W': the seed's equation 6, the work split at
+    /// the contact velocity; the default.
+    #[default]
+    Star,
+    /// P* (u_i + u_j) / 2 in place of P* u*: the velocity the centred density rate
+    /// uses, so each particle's internal energy follows its own volume change.
+    Centred,
+}
+
 /// Options of the contact scheme.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactConfig {
@@ -75,6 +99,8 @@ pub struct ContactConfig {
     pub normalise: bool,
     /// The continuity equation's closure.
     pub density_rate: DensityRate,
+    /// The energy equation's share of each pair's work.
+    pub energy: EnergySplit,
 }
 
 impl Default for ContactConfig {
@@ -85,6 +111,7 @@ impl Default for ContactConfig {
             shock_switch: true,
             normalise: true,
             density_rate: DensityRate::Centred,
+            energy: EnergySplit::Star,
         }
     }
 }
@@ -190,6 +217,7 @@ impl<const D: usize> PairSums<D> {
         p_star: f64,
         w: f64,
         centred: bool,
+        split: EnergySplit,
     ) {
         let u_me = me.v.dot(n);
         let u_other = other.v.dot(n);
@@ -199,7 +227,10 @@ impl<const D: usize> PairSums<D> {
             (u_me - u_star) * w
         };
         self.dv += n * (p_star * w);
-        self.de += p_star * u_star * w;
+        self.de += match split {
+            EnergySplit::Star => p_star * u_star * w,
+            EnergySplit::Centred => p_star * 0.5 * (u_me + u_other) * w,
+        };
         self.limit(me.c + me.b * (u_star - u_me).abs(), u_me - u_other, r);
     }
 }
@@ -220,6 +251,7 @@ impl ContactSph {
         let end = first + out.len();
         let normalise = self.config.normalise;
         let centred = self.config.density_rate == DensityRate::Centred;
+        let split = self.config.energy;
         let mut acc = vec![PairSums::<D>::default(); out.len()];
         let mut summary = RateSummary::default();
         for i in first..end {
@@ -242,9 +274,10 @@ impl ContactSph {
                 if normalise {
                     w *= pair_factor(&hood.normalisers[i], &hood.normalisers[j], &n);
                 }
-                acc[i - first].add(pi, pj, &n, r, u_star, p_star, w * pj.vol, centred);
+                acc[i - first].add(pi, pj, &n, r, u_star, p_star, w * pj.vol, centred, split);
                 if shared {
-                    acc[j - first].add(pj, pi, &(-n), r, -u_star, p_star, w * pi.vol, centred);
+                    let w = w * pi.vol;
+                    acc[j - first].add(pj, pi, &(-n), r, -u_star, p_star, w, centred, split);
                 }
                 if j >= n_real {
                     let side = hood.ghosts[j - n_real].side as usize;

@@ -7,7 +7,7 @@ mod contact;
 mod monaghan;
 mod reconstruct;
 
-pub use contact::{ContactConfig, ContactSph, DensityRate, Order};
+pub use contact::{ContactConfig, ContactSph, DensityRate, EnergySplit, Order};
 pub use monaghan::{MonaghanConfig, MonaghanForm, MonaghanSph};
 pub use reconstruct::Limiter;
 
