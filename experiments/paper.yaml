@@ -22,6 +22,16 @@
 #     particles had moved more than 0.1 spacing sideways) and at 7.87 ns one reached
 #     1.7e-15 m from the wall, where its mirror ghost no longer pushes it back (the run
 #     now stops there with the particle named, rather than standing still).
+#   - with impact.scheme.energy: centred (the energy equation split like the density
+#     rate, src/sph/scheme/contact.rs) and t_end = 7.2 ns, the first failure is gone
+#     (no negative internal energy), and the run stops at 6.21 ns (step 1168) on the
+#     second: water particle 285 of the wall layer, a pair closing too fast. A 3D
+#     water-onto-gold slab with a 1 D cross-section (4000 particles, under a minute)
+#     shows the same: the wall layer collapses at 5.77 ns with the seed's split; with
+#     the centred one the run passes it and stops at 7.93 ns on gold compressed to
+#     rho/rho0 = 1.87, past the seed EOS's imaginary sound speed. A 1D column does
+#     neither, so the cause is three-dimensional: the uniaxially compressed lattice
+#     rearranging.
 #   So the relaxation zone can be followed over about 4 D of shocked suspension only,
 #   and lengths beyond that are reported as lower bounds.
 # - Suspension L_fM = 16 um instead of 150 um: the front crosses about 6 um of it by
