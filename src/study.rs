@@ -84,6 +84,7 @@ pub fn run(
         let pipeline = registry::pipeline(&r.config).map_err(|e| EngineError {
             stage: String::new(),
             message: format!("run {}: {e}", k + 1),
+            breakdown: None,
         })?;
         progress(&format!(
             "run {}/{}: {}",

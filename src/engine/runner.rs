@@ -4,7 +4,7 @@
 
 use super::key::{Key, stage_key};
 use super::lock::{self, host_name};
-use super::stage::{Stage, StageContext};
+use super::stage::{Breakdown, Stage, StageContext, StageError};
 use super::store::{Lookup, Manifest, Store, hash_file};
 use std::collections::HashMap;
 use std::fs;
@@ -59,6 +59,9 @@ pub struct EngineError {
     pub stage: String,
     /// What went wrong.
     pub message: String,
+    /// Where the stage's computation broke down, if that is what went wrong (the
+    /// message says the same in words).
+    pub breakdown: Option<Breakdown>,
 }
 
 impl std::fmt::Display for EngineError {
@@ -77,6 +80,7 @@ fn err(stage: &str, message: impl Into<String>) -> EngineError {
     EngineError {
         stage: stage.to_string(),
         message: message.into(),
+        breakdown: None,
     }
 }
 
@@ -229,7 +233,13 @@ impl Pipeline {
         };
         progress(&format!("{name}: computing {key}"));
         let started = now();
-        s.run(&ctx).map_err(|e| err(name, e))?;
+        s.run_checked(&ctx).map_err(|e| match e {
+            StageError::Failed(m) => err(name, m),
+            StageError::Breakdown(b) => EngineError {
+                breakdown: Some(b.clone()),
+                ..err(name, b.message)
+            },
+        })?;
         let output = ctx.output_path(s);
         let (hash, bytes) = hash_file(&output)
             .map_err(|e| err(name, format!("no output {}: {e}", output.display())))?;

@@ -3,8 +3,11 @@
 //! run works in (checkpoints included) and publishes by one rename; <key>.lock guards
 //! it. Reading an artifact re-hashes its output against the manifest, so a truncated
 //! or altered file is reported, set aside as <key>.corrupt-N, and recomputed.
+//! root/failures/<stage>/<key>.json records a computation of that key that broke down
+//! (a stability study's result; see [`Store::record_failure`]).
 
 use super::key::Key;
+use super::stage::Breakdown;
 use serde::{Deserialize, Serialize};
 use std::fs;
 use std::io::{self, Read};
@@ -214,4 +217,48 @@ impl Store {
         fs::rename(&partial, &dir)?;
         Ok(dir)
     }
+
+    /// Where a breakdown of `stage` at `key` is recorded.
+    pub fn failure_path(&self, stage: &str, key: &Key) -> PathBuf {
+        self.root
+            .join("failures")
+            .join(stage)
+            .join(format!("{}.json", key.0))
+    }
+
+    /// Record that computing `stage` at `key` broke down, so that a study reads the
+    /// outcome back instead of computing it again (the key hashes everything the
+    /// computation depends on, so a changed parameter or stage version is a new key
+    /// and is computed afresh). Written to a temporary file and renamed into place.
+    pub fn record_failure(&self, stage: &str, key: &Key, b: &Breakdown) -> io::Result<PathBuf> {
+        let path = self.failure_path(stage, key);
+        let dir = path.parent().expect("under the root");
+        fs::create_dir_all(dir)?;
+        let record = FailureRecord {
+            stage: stage.to_string(),
+            key: key.0.clone(),
+            breakdown: b.clone(),
+        };
+        let tmp = dir.join(format!("{}.json.tmp-{}", key.0, std::process::id()));
+        fs::write(&tmp, serde_json::to_string_pretty(&record).map_err(io::Error::other)?)?;
+        fs::rename(&tmp, &path)?;
+        Ok(path)
+    }
+
+    /// The recorded breakdown of `stage` at `key`, if there is a readable record for
+    /// that very key (an unreadable one counts as none, so it is computed again).
+    pub fn recorded_failure(&self, stage: &str, key: &Key) -> Option<Breakdown> {
+        let text = fs::read_to_string(self.failure_path(stage, key)).ok()?;
+        let r: FailureRecord = serde_json::from_str(&text).ok()?;
+        (r.stage == stage && r.key == key.0).then_some(r.breakdown)
+    }
+}
+
+/// A failure record as written: which stage and key, and the breakdown.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct FailureRecord {
+    stage: String,
+    key: String,
+    #[serde(flatten)]
+    breakdown: Breakdown,
 }

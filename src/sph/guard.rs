@@ -52,6 +52,21 @@ pub enum Failure {
     Neighbours(String),
 }
 
+impl Failure {
+    /// A short name of the kind of failure, for tables and charts that sort runs by
+    /// how they ended.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Failure::NotFinite { .. } => "not_finite",
+            Failure::NonPositiveDensity { .. } => "negative_density",
+            Failure::Eos { .. } => "eos_limit",
+            Failure::ThroughWall { .. } => "through_wall",
+            Failure::TimeStepCollapse { .. } => "time_step_collapse",
+            Failure::Neighbours(_) => "neighbours",
+        }
+    }
+}
+
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -193,6 +193,21 @@ pub(super) fn plateau(x: &[f64], f: &[f64], lo: f64, hi: f64) -> f64 {
     if n > 0 { sum / n as f64 } else { f64::NAN }
 }
 
+/// How far the bins of `f` with centres in [lo, hi] stray from their plateau (their
+/// mean, [`plateau`]): max |f - plateau| / |plateau|. Behind a shock it measures the
+/// post-shock oscillations a scheme leaves (a stability study's criterion); NaN where
+/// there is no plateau.
+pub fn oscillation(x: &[f64], f: &[f64], lo: f64, hi: f64) -> f64 {
+    let level = plateau(x, f, lo, hi);
+    let worst = x
+        .iter()
+        .zip(f)
+        .filter(|(x, v)| **x >= lo && **x <= hi && v.is_finite())
+        .map(|(_, v)| (v - level).abs())
+        .fold(f64::NAN, f64::max);
+    worst / level.abs()
+}
+
 /// Least-squares slope of x over t; with one point, the slope from `origin` (t, x).
 pub(super) fn speed(points: &[(f64, f64)], origin: (f64, f64)) -> f64 {
     match points {
@@ -283,6 +298,10 @@ pub struct Findings {
     /// one: (t, x, x exact) in s, m (x NaN where none is found; empty for the scenes
     /// that do not trace it).
     pub trajectory: Vec<(f64, f64, f64)>,
+    /// Further scalar results, (attribute name, value): the fluid's pressure
+    /// oscillation behind the wall shock (`fluid_pressure_oscillation`, [`oscillation`]
+    /// over the window the fluid plateau is measured in).
+    pub extra: Vec<(&'static str, f64)>,
 }
 
 /// The front of the mixture velocity profile `u` at time `t`: where it crosses halfway
@@ -421,19 +440,20 @@ impl AnalysisStage {
                 && f.is_finite()
                 && f - margin > -c.geometry.fluid_length + margin
         });
-        let fluid_plateau = |name: &str| {
+        let fluid_window = |name: &str, measure: fn(&[f64], &[f64], f64, f64) -> f64| {
             let (profiles, k, f) = match (fluid, dense_record) {
                 (Some(&(k, _, f)), _) => (set, k, f),
                 (None, Some(k)) => (dense, k, trajectory[k].1),
                 (None, None) => return f64::NAN,
             };
-            plateau(
+            measure(
                 &profiles.x,
                 profiles.field(name, k),
                 -c.geometry.fluid_length + margin,
                 f - margin,
             )
         };
+        let fluid_plateau = |name: &str| fluid_window(name, plateau);
         let fluid_speed = if dense_fluid.len() >= 2 {
             speed(&dense_fluid, (0.0, -c.geometry.fluid_length))
         } else {
@@ -586,6 +606,7 @@ impl AnalysisStage {
             .iter()
             .map(|s| waves.front_position(s.t))
             .collect();
+        let fluid_oscillation = fluid_window("pressure_mixture", oscillation);
         Ok(Findings {
             snapshots,
             comparisons,
@@ -605,6 +626,7 @@ impl AnalysisStage {
             notes: paper_note(c, waves.fluid_pressure),
             units,
             trajectory,
+            extra: vec![("fluid_pressure_oscillation", fluid_oscillation)],
         })
     }
 
@@ -645,7 +667,7 @@ impl AnalysisStage {
                 c.relative_difference(),
             ));
         }
-        for (name, t) in &f.events {
+        for (name, t) in f.events.iter().chain(&f.extra) {
             numbers.push((name.to_string(), *t));
         }
         if let Some(k) = f.reference {
@@ -849,7 +871,9 @@ impl Stage for AnalysisStage {
         //    contact), not only the zone.
         // 4: a slab writes the L1 errors of its reference snapshot against its exact
         //    whole-box solution (stages::slab).
-        4
+        // 5: the fluid's pressure oscillation behind the wall shock
+        //    (fluid_pressure_oscillation) in suspensions, slabs and columns.
+        5
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");
@@ -908,6 +932,19 @@ mod tests {
         // The slip exceeds 4 from x = 1 on: the zone starts in the first bin looked at.
         assert_eq!(zone(0.5, 4.0), (3.5, true));
         assert_eq!(zone(-1.0, 4.0), (3.5, false));
+    }
+
+    #[test]
+    fn oscillation_is_the_largest_departure_from_the_plateau() {
+        let x = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        // A plateau of 10 with a ringing of +-1 (and a NaN bin), then the front.
+        let p = [10.0, 11.0, 9.0, f64::NAN, 10.0, 0.0];
+        let a = oscillation(&x, &p, 0.0, 4.0);
+        assert!((a - 0.1).abs() < 1e-12, "{a}");
+        assert_eq!(oscillation(&x, &[10.0; 6], 0.0, 4.0), 0.0);
+        assert!(oscillation(&x, &p, 6.0, 7.0).is_nan());
+        // The front inside the window would count: the window must end before it.
+        assert!(oscillation(&x, &p, 0.0, 5.0) > 0.9);
     }
 
     #[test]

@@ -13,7 +13,7 @@
 //! errors against the exact step there. The suspension results do not exist here.
 
 use super::analysis::{
-    Comparison, Findings, SnapshotResult, Units, front_position, paper_note, plateau, speed,
+    Comparison, Findings, SnapshotResult, Units, front_position, oscillation, paper_note, plateau, speed,
 };
 use super::profile_error::l1_errors;
 use super::scene;
@@ -150,9 +150,9 @@ pub fn findings<const D: usize>(
         .rev()
         .find(|&&k| snapshots[k].front - margin > exact.wall + margin)
         .copied();
-    let measured = |name: &str| {
+    let window = |name: &str, measure: fn(&[f64], &[f64], f64, f64) -> f64| {
         reference.map_or(f64::NAN, |k| {
-            plateau(
+            measure(
                 x,
                 set.field(name, k),
                 exact.wall + margin,
@@ -160,6 +160,7 @@ pub fn findings<const D: usize>(
             )
         })
     };
+    let measured = |name: &str| window(name, plateau);
     let fitted = speed(
         &before
             .iter()
@@ -196,6 +197,7 @@ pub fn findings<const D: usize>(
             }
         })
         .collect();
+    let fluid_oscillation = window("pressure_mixture", oscillation);
     Ok(Findings {
         summary: format!(
             "a column of fluid alone (phi = 0): the wall shock runs through the whole box and reaches the right wall at {} (Hugoniot)",
@@ -211,6 +213,7 @@ pub fn findings<const D: usize>(
         notes: paper_note(c, exact.shocked.p),
         units,
         trajectory: vec![],
+        extra: vec![("fluid_pressure_oscillation", fluid_oscillation)],
     })
 }
 

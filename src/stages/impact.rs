@@ -9,6 +9,11 @@
 //! produces the same bytes as an uninterrupted run (a step depends only on the state at
 //! its start). The rates come from the scheme impact.scheme names: contact SPH (the
 //! default) or the Monaghan baseline, on the same relaxed particles either way.
+//!
+//! A run that breaks down (a guard of the solver fires, or, in 1D, two particles pass
+//! through each other, which no guard of the solver sees) ends with a located
+//! [`Breakdown`] (step, time, particle, material, x), so a stability study can keep it
+//! as its result.
 
 use super::average::Bins;
 use super::progress::Progress;
@@ -17,7 +22,7 @@ use super::{as_pairs, output_attributes, scene};
 use crate::config::{
     ImpactParams, LimiterName, MonaghanFormName, OrderName, PipelineConfig, SchemeKind,
 };
-use crate::engine::stage::{Stage, StageContext};
+use crate::engine::stage::{Breakdown, Stage, StageContext, StageError};
 use crate::engine::store::hash_file;
 use crate::io::nc::read_column;
 use crate::io::netcdf::{Table, read_state, write_snapshots, write_state_with};
@@ -28,6 +33,7 @@ use crate::sph::particles::State;
 use crate::sph::scheme::{
     ContactConfig, ContactSph, Limiter, MonaghanConfig, MonaghanForm, MonaghanSph, Order, Scheme,
 };
+use crate::sph::guard::PhysicsError;
 use crate::sph::solver::{Integrator, Observer, Solver, StepReport};
 use crate::sph::timestep::TimeStepRule;
 use std::fs;
@@ -56,6 +62,10 @@ struct Recorder<'a> {
     series: SeriesRecorder,
     error: Option<String>,
     progress: Progress,
+    /// In 1D, the particles in the order of x at the start; a step that changes the
+    /// order has let two particles pass through each other.
+    order: Vec<usize>,
+    crossed: Option<Breakdown>,
 }
 
 fn checkpoint_paths(work: &Path, step: u64) -> (PathBuf, PathBuf) {
@@ -109,8 +119,71 @@ impl Recorder<'_> {
     }
 }
 
+/// The particle indices in the order of their x (1D only: empty otherwise).
+fn x_order<const D: usize>(state: &State<D>) -> Vec<usize> {
+    if D != 1 {
+        return vec![];
+    }
+    let x = &state.particles.x;
+    let mut order: Vec<usize> = (0..x.len()).collect();
+    order.sort_by(|&a, &b| x[a][0].total_cmp(&x[b][0]).then(a.cmp(&b)));
+    order
+}
+
+/// The first pair (in `order`) whose particles have swapped places: the one that is now
+/// behind the other, as a breakdown of the step just taken.
+fn crossing<const D: usize>(
+    order: &[usize],
+    state: &State<D>,
+    r: &StepReport<D>,
+    names: [&str; 2],
+) -> Option<Breakdown> {
+    let p = &state.particles;
+    let w = order.windows(2).find(|w| p.x[w[1]][0] <= p.x[w[0]][0])?;
+    let (a, b) = (w[0], w[1]);
+    let material = names
+        .get(usize::from(p.material[b]))
+        .map_or_else(|| p.material[b].to_string(), |n| n.to_string());
+    Some(Breakdown {
+        kind: "crossing".into(),
+        step: r.step,
+        time: r.t - r.dt,
+        particle: Some(b),
+        material: Some(material.clone()),
+        x: Some(p.x[b][0]),
+        message: format!(
+            "step {}, t = {:.6e} s, particle {b} ({material}): passed through particle {a} (x = {:.6e} m, now behind it at {:.6e} m)",
+            r.step,
+            r.t - r.dt,
+            p.x[a][0],
+            p.x[b][0]
+        ),
+    })
+}
+
+/// A guard's error as a located breakdown, with the particle's x in `state` (the
+/// state at the start of the failed step, which the solver puts back).
+fn breakdown<const D: usize>(e: &PhysicsError, state: &State<D>) -> Breakdown {
+    Breakdown {
+        kind: e.failure.kind().into(),
+        step: e.step,
+        time: e.time,
+        particle: e.particle,
+        material: e.material.clone(),
+        x: e
+            .particle
+            .and_then(|i| state.particles.x.get(i))
+            .map(|x| x[0]),
+        message: e.to_string(),
+    }
+}
+
 impl<const D: usize> Observer<D> for Recorder<'_> {
     fn after_step(&mut self, state: &State<D>, r: &StepReport<D>) -> ControlFlow<()> {
+        if let Some(b) = crossing(&self.order, state, r, self.names) {
+            self.crossed = Some(b);
+            return ControlFlow::Break(());
+        }
         let totals = state.particles.totals();
         self.history.extend_from_slice(&[
             r.t,
@@ -203,7 +276,7 @@ impl ImpactStage {
         }
     }
 
-    fn run_dim<const D: usize>(&self, ctx: &StageContext) -> Result<(), String> {
+    fn run_dim<const D: usize>(&self, ctx: &StageContext) -> Result<(), StageError> {
         let p = &self.params;
         let materials = scene::materials(&self.config)?;
         let shift = if p.snapshots_from_contact {
@@ -263,17 +336,21 @@ impl ImpactStage {
             series,
             error: None,
             progress: Progress::new("impact", state.t / p.t_end),
+            order: x_order(&state),
+            crossed: None,
         };
         for (k, &target) in targets.iter().enumerate() {
             let snap = work.join(format!("snap-{k:04}.nc"));
             if snap.exists() && state.t >= target {
                 continue;
             }
-            solver
-                .advance_to(&mut state, target, &mut recorder)
-                .map_err(|e| e.to_string())?;
+            let reached = solver.advance_to(&mut state, target, &mut recorder);
+            reached.map_err(|e| StageError::Breakdown(breakdown(&e, &state)))?;
+            if let Some(b) = recorder.crossed.take() {
+                return Err(StageError::Breakdown(b));
+            }
             if let Some(e) = recorder.error.take() {
-                return Err(format!("checkpoint: {e}"));
+                return Err(format!("checkpoint: {e}").into());
             }
             let tmp = snap.with_extension("nc.tmp");
             write_state_with(&tmp, &state, &names, &[], &[])?;
@@ -283,14 +360,14 @@ impl ImpactStage {
         // Only one snapshot at a time in memory from here on.
         drop((solver, state));
         let attrs = output_attributes(self.name(), ctx.key, &self.params, &[])?;
-        write_snapshots(
+        Ok(write_snapshots(
             &ctx.output_path(self),
             targets.len(),
             |k| read_state::<D>(&work.join(format!("snap-{k:04}.nc"))),
             &names,
             &as_pairs(&attrs),
             &recorder.tables(),
-        )
+        )?)
     }
 }
 
@@ -299,7 +376,9 @@ impl Stage for ImpactStage {
         "impact"
     }
     fn version(&self) -> u32 {
-        1
+        // 2: in 1D a step that lets two particles pass through each other ends the
+        //    run (a breakdown), where it used to go on.
+        2
     }
     fn params(&self) -> serde_yaml::Value {
         serde_yaml::to_value(&self.params).expect("parameters serialise")
@@ -308,6 +387,9 @@ impl Stage for ImpactStage {
         vec!["relax".into()]
     }
     fn run(&self, ctx: &StageContext) -> Result<(), String> {
+        self.run_checked(ctx).map_err(|e| e.to_string())
+    }
+    fn run_checked(&self, ctx: &StageContext) -> Result<(), StageError> {
         in_dimension!(self.config.geometry.dims, self, ctx)
     }
 }

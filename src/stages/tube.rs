@@ -166,5 +166,6 @@ pub fn findings<const D: usize>(
         notes: vec![],
         units,
         trajectory: vec![],
+        extra: vec![],
     })
 }
