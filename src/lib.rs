@@ -24,5 +24,6 @@ pub mod io;
 pub mod physics;
 pub mod report;
 pub mod sph;
+pub mod stability;
 pub mod stages;
 pub mod study;

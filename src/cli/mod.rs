@@ -2,6 +2,7 @@
 //! into exit codes: 0 done, 1 a stage failed, 2 bad input: `run`, `status`, `show`,
 //! `gc`, (in [`study`]) `study` and `figures`, and (in [`vtk`]) `vtk`.
 
+mod stability;
 mod study;
 mod vtk;
 

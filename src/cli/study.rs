@@ -48,6 +48,9 @@ pub fn run_study(
         threads,
         ..RunOptions::default()
     };
+    if let Some(st) = &exp.stability {
+        return super::stability::run(&exp, st, &store, &options);
+    }
     let reports =
         study::run(&exp, &store, &options, |line| eprintln!("{line}")).map_err(|e| Failure {
             code: if e.stage.is_empty() { 2 } else { 1 },
@@ -158,6 +161,9 @@ pub fn figures(file: &Path, artifacts: &Path) -> Result<(), Failure> {
     let store = open_store(artifacts)?;
     if is_experiment(&text) {
         let exp = load_experiment(file).map_err(|e| bad(e.to_string()))?;
+        if let Some(st) = &exp.stability {
+            return super::stability::redraw(&exp, st, &store);
+        }
         let mut files = vec![];
         for r in &exp.runs {
             let outputs = Outputs::cached(&r.config, &store).map_err(failed)?;

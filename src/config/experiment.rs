@@ -31,6 +31,16 @@
 //!   impact.scheme.kind: [contact, monaghan]
 //! convergence: {along: geometry.particles_per_diameter}
 //! ```
+//!
+//! A `stability` section makes the study a stability map ([`Stability`]): every run
+//! is a result, a completed one (stable, or oscillating above `oscillation_limit`
+//! behind the wall shock) or a failed one (how and where it broke down), over the
+//! swept impact.v0 and impact.cfl, one chart per scheme (each combination of the
+//! swept impact.scheme.* values) with one panel per case.
+//!
+//! ```yaml
+//! stability: {oscillation_limit: 0.1, labels: [contact 1st order, Monaghan AV]}
+//! ```
 
 use super::{ConfigError, PipelineConfig, locate, validate};
 use serde::Deserialize;
@@ -53,6 +63,8 @@ struct ExperimentFile {
     zip: Mapping,
     #[serde(default)]
     convergence: Option<Convergence>,
+    #[serde(default)]
+    stability: Option<Stability>,
 }
 
 /// One case of a multi-scene experiment as written.
@@ -85,6 +97,31 @@ pub struct Convergence {
     /// values joined when absent.
     #[serde(default)]
     pub labels: Vec<String>,
+}
+
+/// What a stability study maps: how every run ended, over impact.v0 (columns) and
+/// impact.cfl (rows), one chart per scheme, one panel per case. A run that completes
+/// is `oscillating` when the fluid's pressure behind the wall shock strays from its
+/// plateau by more than `oscillation_limit` (relative), else `stable`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stability {
+    /// Largest max |p - plateau| / plateau behind the wall shock a stable run may show.
+    #[serde(default = "Stability::default_limit")]
+    pub oscillation_limit: f64,
+    /// Chart labels of the schemes, in the order their first run appears; the swept
+    /// impact.scheme.* values joined when absent.
+    #[serde(default)]
+    pub labels: Vec<String>,
+}
+
+impl Stability {
+    /// The swept parameters a stability map runs along: columns, rows.
+    pub const AXES: [&'static str; 2] = ["impact.v0", "impact.cfl"];
+
+    fn default_limit() -> f64 {
+        0.1
+    }
 }
 
 /// One scene of an experiment.
@@ -128,6 +165,8 @@ pub struct Experiment {
     pub runs: Vec<Run>,
     /// The convergence charts asked for, if any.
     pub convergence: Option<Convergence>,
+    /// The stability map asked for, if any.
+    pub stability: Option<Stability>,
 }
 
 impl Run {
@@ -383,12 +422,41 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, ConfigError> {
             ),
         ));
     }
+    if let Some(st) = &file.stability {
+        if file.convergence.is_some() {
+            return Err(top.error(
+                "stability",
+                "",
+                "a study is either a convergence or a stability study, not both".into(),
+            ));
+        }
+        if !(st.oscillation_limit.is_finite() && st.oscillation_limit > 0.0) {
+            return Err(top.error(
+                "stability",
+                "oscillation_limit",
+                format!(
+                    "{} is not a positive relative amplitude (0.1 = 10 %)",
+                    st.oscillation_limit
+                ),
+            ));
+        }
+        for axis in Stability::AXES {
+            if !parameters.iter().any(|p| p == axis) {
+                return Err(top.error(
+                    "stability",
+                    "",
+                    format!("a stability map runs over {axis}: sweep it"),
+                ));
+            }
+        }
+    }
     Ok(Experiment {
         file: path.to_path_buf(),
         cases,
         parameters,
         runs,
         convergence: file.convergence,
+        stability: file.stability,
     })
 }
 

@@ -240,7 +240,10 @@ impl Store {
             breakdown: b.clone(),
         };
         let tmp = dir.join(format!("{}.json.tmp-{}", key.0, std::process::id()));
-        fs::write(&tmp, serde_json::to_string_pretty(&record).map_err(io::Error::other)?)?;
+        fs::write(
+            &tmp,
+            serde_json::to_string_pretty(&record).map_err(io::Error::other)?,
+        )?;
         fs::rename(&tmp, &path)?;
         Ok(path)
     }

@@ -10,10 +10,11 @@
 //!   panic: NaN (and, on log axes, values <= 0) break a line or paint a cell grey, and an
 //!   all-NaN or empty series or map is drawn as "(no data)" in the legend or caption.
 //!
-//! Entry points: [`line_panels`], [`line_panels_with`] and [`maps`].
+//! Entry points: [`line_panels`], [`line_panels_with`], [`maps`] and [`outcome_maps`].
 
 mod heat;
 mod lines;
+mod outcomes;
 #[cfg(test)]
 mod tests;
 
@@ -27,6 +28,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 pub use heat::{Map, maps};
 pub use lines::{LineOptions, Panel, Series, line_panels, line_panels_with};
+pub use outcomes::{Category, OutcomePanel, outcome_maps};
 
 /// Figure width in pixels.
 const WIDTH: u32 = 1000;

@@ -872,7 +872,9 @@ impl Stage for AnalysisStage {
         // 4: a slab writes the L1 errors of its reference snapshot against its exact
         //    whole-box solution (stages::slab).
         // 5: the fluid's pressure oscillation behind the wall shock
-        //    (fluid_pressure_oscillation) in suspensions, slabs and columns.
+        //    (fluid_pressure_oscillation) in suspensions, slabs and columns; the
+        //    reflection bound leaves out a phase at the other phase's shock pressure
+        //    where that is beyond its EOS (it used to fail the analysis).
         5
     }
     fn params(&self) -> serde_yaml::Value {

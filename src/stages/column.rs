@@ -13,7 +13,8 @@
 //! errors against the exact step there. The suspension results do not exist here.
 
 use super::analysis::{
-    Comparison, Findings, SnapshotResult, Units, front_position, oscillation, paper_note, plateau, speed,
+    Comparison, Findings, SnapshotResult, Units, front_position, oscillation, paper_note, plateau,
+    speed,
 };
 use super::profile_error::l1_errors;
 use super::scene;

@@ -29,11 +29,11 @@ use crate::io::netcdf::{Table, read_state, write_snapshots, write_state_with};
 use crate::io::schema;
 use crate::physics::mixture::contact_time;
 use crate::sph::Vector;
+use crate::sph::guard::PhysicsError;
 use crate::sph::particles::State;
 use crate::sph::scheme::{
     ContactConfig, ContactSph, Limiter, MonaghanConfig, MonaghanForm, MonaghanSph, Order, Scheme,
 };
-use crate::sph::guard::PhysicsError;
 use crate::sph::solver::{Integrator, Observer, Solver, StepReport};
 use crate::sph::timestep::TimeStepRule;
 use std::fs;
@@ -170,8 +170,7 @@ fn breakdown<const D: usize>(e: &PhysicsError, state: &State<D>) -> Breakdown {
         time: e.time,
         particle: e.particle,
         material: e.material.clone(),
-        x: e
-            .particle
+        x: e.particle
             .and_then(|i| state.particles.x.get(i))
             .map(|x| x[0]),
         message: e.to_string(),

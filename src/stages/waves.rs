@@ -64,16 +64,23 @@ impl Waves {
         let (wall, fluid_shock_speed) = wall_reflection(fluid, v0)?;
         let contact_time = mixture::contact_time(fluid, v0, g.fluid_length)?;
         let t = mixture::transmitted_shock_at_reference(fluid, metal, phi, v0)?;
+        // Each phase at its own shock pressure must be a state of its EOS; at the other
+        // phase's (a bound only: a metal lighter than the shocked water never sees the
+        // wall pressure) a state beyond the EOS's limit is left out of the bound.
         let mut fastest: f64 = 0.0;
-        for (m, r) in [(fluid, rho_f), (metal, rho_m)] {
+        for (m, r, own) in [(fluid, rho_f, wall.p), (metal, rho_m, t.p)] {
             for p in [wall.p, t.p] {
-                let s = mixture::shock_from_state(m, r, 0.0, p)?;
-                let c = m
-                    .eos
-                    .state(s.rho, s.e)
-                    .map_err(|e| format!("{}: {e:?}", m.name))?
-                    .c;
-                fastest = fastest.max(c);
+                let c = mixture::shock_from_state(m, r, 0.0, p).and_then(|s| {
+                    m.eos
+                        .state(s.rho, s.e)
+                        .map(|st| st.c)
+                        .map_err(|e| format!("{}: {e:?}", m.name))
+                });
+                match c {
+                    Ok(c) => fastest = fastest.max(c),
+                    Err(e) if p == own => return Err(e),
+                    Err(_) => {}
+                }
             }
         }
         let x_contact = -v0 * contact_time;

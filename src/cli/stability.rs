@@ -1,0 +1,134 @@
+//! `study` and `figures` for an experiment with a `stability` section: every run is a
+//! result, so a run whose computation breaks down is recorded (in the cache, under
+//! failures/<stage>/<key>.json) and the study goes on; a rerun, or `figures`, reads the
+//! record back instead of computing the run again. Bad input still stops the study
+//! before anything runs (exit 2), and any other failure of a stage stops it (exit 1),
+//! but for an analysis that fails where the exact state of the scene does not exist
+//! (past an EOS's limit): that run is recorded as `unanalysed`.
+
+use super::{Failure, cached_output, failed, pipeline_of, study::study_dir};
+use crate::config::experiment::{Experiment, Stability};
+use crate::engine::runner::RunOptions;
+use crate::engine::store::Store;
+use crate::stability::{self, Entry, Outcome};
+use crate::study;
+
+/// The entry of every run of `exp`, computing what the cache lacks when `compute`
+/// (else a run with neither a failure record nor an analysis is named and exit 1).
+pub fn entries(
+    exp: &Experiment,
+    st: &Stability,
+    store: &Store,
+    options: &RunOptions,
+    compute: bool,
+) -> Result<Vec<Entry>, Failure> {
+    let labels = stability::scheme_labels(exp, st);
+    let mut out = vec![];
+    for (k, r) in exp.runs.iter().enumerate() {
+        let (p, keys) = pipeline_of(&r.config)?;
+        let what = format!(
+            "run {}/{}: {}",
+            k + 1,
+            exp.runs.len(),
+            study::describe(&r.values)
+        );
+        let recorded = p.stages.iter().zip(&keys).find_map(|(s, key)| {
+            store
+                .recorded_failure(s.name(), key)
+                .map(|b| (s.name().to_string(), store.failure_path(s.name(), key), b))
+        });
+        let (outcome, source) = match recorded {
+            Some((stage, path, b)) => {
+                eprintln!("{what}: recorded failure in {stage} ({})", b.kind);
+                (Outcome::failed(&stage, &b), path)
+            }
+            None if !compute => {
+                let (analysis, _) = cached_output(store, &p, &keys, "analysis").map_err(failed)?;
+                let o = Outcome::from_analysis(&analysis, st.oscillation_limit).map_err(failed)?;
+                (o, analysis)
+            }
+            None => {
+                eprintln!("{what}");
+                match p.run(store, options, |line| eprintln!("{line}")) {
+                    Ok(reports) => {
+                        let analysis = reports
+                            .iter()
+                            .find(|r| r.stage == "analysis")
+                            .map(|r| r.output.clone())
+                            .ok_or_else(|| failed("the run has no analysis".into()))?;
+                        let o = Outcome::from_analysis(&analysis, st.oscillation_limit)
+                            .map_err(failed)?;
+                        (o, analysis)
+                    }
+                    Err(e) => {
+                        // An analysis that fails where the exact state does not exist
+                        // is that run's result too; any other failure stops the study.
+                        let unanalysed = (e.stage == "analysis"
+                            && stability::past_eos_limit(&r.config))
+                        .then(|| stability::unanalysed(&e.message));
+                        let Some(b) = e.breakdown.as_ref().or(unanalysed.as_ref()) else {
+                            return Err(Failure {
+                                code: if e.stage.is_empty() { 2 } else { 1 },
+                                message: format!("{what}: {e}"),
+                            });
+                        };
+                        let i = p
+                            .stages
+                            .iter()
+                            .position(|s| s.name() == e.stage)
+                            .expect("the failed stage is the pipeline's");
+                        let key = &keys[i];
+                        let path = store
+                            .record_failure(&e.stage, key, b)
+                            .map_err(|io| failed(format!("recording the failure: {io}")))?;
+                        // The record is the result: the unfinished folder has served.
+                        let _ = std::fs::remove_dir_all(store.partial_dir(&e.stage, key));
+                        eprintln!("{what}: {} failed ({}): {}", e.stage, b.kind, b.message);
+                        (Outcome::failed(&e.stage, b), path)
+                    }
+                }
+            }
+        };
+        out.push(Entry {
+            case: exp.cases[r.case].name.clone(),
+            scheme: labels[k].clone(),
+            v0: r.config.impact.v0,
+            cfl: r.config.impact.cfl,
+            past_eos_limit: stability::past_eos_limit(&r.config),
+            outcome,
+            source,
+        });
+    }
+    Ok(out)
+}
+
+/// Write the table, the CFL limits and the charts of a stability study.
+pub fn write(exp: &Experiment, entries: &[Entry], store: &Store) -> Result<(), Failure> {
+    let dir = study_dir(store, &exp.file);
+    let limits = stability::cfl_limits(entries);
+    stability::write(entries, &limits, &dir, &exp.file).map_err(failed)?;
+    println!("stability: {}", dir.join("stability.csv").display());
+    println!("stability: {}", dir.join("stability.nc").display());
+    print!("{}", stability::limits_table(&limits));
+    for stem in stability::figures(entries, &limits, &dir).map_err(failed)? {
+        println!("figure: {}.png", stem.display());
+    }
+    Ok(())
+}
+
+/// `study` of a stability experiment.
+pub fn run(
+    exp: &Experiment,
+    st: &Stability,
+    store: &Store,
+    options: &RunOptions,
+) -> Result<(), Failure> {
+    let entries = entries(exp, st, store, options, true)?;
+    write(exp, &entries, store)
+}
+
+/// `figures` of a stability experiment: from the cache alone.
+pub fn redraw(exp: &Experiment, st: &Stability, store: &Store) -> Result<(), Failure> {
+    let entries = entries(exp, st, store, &RunOptions::default(), false)?;
+    write(exp, &entries, store)
+}
