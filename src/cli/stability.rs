@@ -66,7 +66,7 @@ pub fn entries(
                         let unanalysed = (e.stage == "analysis"
                             && stability::past_eos_limit(&r.config))
                         .then(|| stability::unanalysed(&e.message));
-                        let Some(b) = e.breakdown.as_ref().or(unanalysed.as_ref()) else {
+                        let Some(b) = e.breakdown.as_deref().or(unanalysed.as_ref()) else {
                             return Err(Failure {
                                 code: if e.stage.is_empty() { 2 } else { 1 },
                                 message: format!("{what}: {e}"),

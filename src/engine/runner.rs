@@ -61,7 +61,7 @@ pub struct EngineError {
     pub message: String,
     /// Where the stage's computation broke down, if that is what went wrong (the
     /// message says the same in words).
-    pub breakdown: Option<Breakdown>,
+    pub breakdown: Option<Box<Breakdown>>,
 }
 
 impl std::fmt::Display for EngineError {
@@ -236,7 +236,7 @@ impl Pipeline {
         s.run_checked(&ctx).map_err(|e| match e {
             StageError::Failed(m) => err(name, m),
             StageError::Breakdown(b) => EngineError {
-                breakdown: Some(b.clone()),
+                breakdown: Some(Box::new(b.clone())),
                 ..err(name, b.message)
             },
         })?;

@@ -312,3 +312,49 @@ fn tick_labels() {
     assert_eq!(log(1e-4, 1.0, 1.0000000000000002e-4), "1e-4");
     assert_eq!(log(1e-4, 1.0, 1.0), "1e0");
 }
+
+#[test]
+fn outcome_maps_colour_each_run_and_refuse_bad_grids() {
+    let dir = tempfile::tempdir().unwrap();
+    let stem = dir.path().join("outcomes");
+    let categories = [
+        Category {
+            label: "stable".into(),
+            colour: (76, 175, 80),
+        },
+        Category {
+            label: "EOS limit hit".into(),
+            colour: (126, 87, 194),
+        },
+    ];
+    let panel = |title: &str, ny: usize| OutcomePanel {
+        title: title.into(),
+        x: vec!["500".into(), "1000".into(), "8000".into()],
+        y: (0..ny).map(|k| format!("0.{}", k + 1)).collect(),
+        cells: (0..3 * ny)
+            .map(|k| match k % 3 {
+                2 => Some(1),
+                1 if k == 1 => None,
+                _ => Some(0),
+            })
+            .collect(),
+    };
+    // One row only (a single CFL) draws as well as several.
+    let panels = [panel("gold", 2), panel("light", 1)];
+    outcome_maps(&stem, "Outcomes", "v0 (m/s)", "CFL", &panels, &categories).unwrap();
+    check(
+        &stem,
+        WIDTH,
+        TITLE_HEIGHT + 2 * PANEL_HEIGHT,
+        &["gold", "light", "EOS limit hit", "8000", "0.2"],
+    );
+    let mut bad = panel("bad", 2);
+    bad.cells.pop();
+    let err = outcome_maps(&stem, "t", "x", "y", &[bad], &categories).unwrap_err();
+    assert!(err.contains("5 cells for 3 x 2"), "{err}");
+    let mut bad = panel("bad", 1);
+    bad.cells[0] = Some(2);
+    let err = outcome_maps(&stem, "t", "x", "y", &[bad], &categories).unwrap_err();
+    assert!(err.contains("unknown category"), "{err}");
+    assert!(outcome_maps(&stem, "t", "x", "y", &[], &categories).is_err());
+}

@@ -130,33 +130,29 @@ fn x_order<const D: usize>(state: &State<D>) -> Vec<usize> {
     order
 }
 
-/// The first pair (in `order`) whose particles have swapped places: the one that is now
-/// behind the other, as a breakdown of the step just taken.
-fn crossing<const D: usize>(
+/// The first pair (in `order`) whose particles have swapped places in `x`: the one
+/// that is now behind the other, as a breakdown of step `step` (started at `t0`).
+/// `material` names a particle's material.
+fn crossing(
     order: &[usize],
-    state: &State<D>,
-    r: &StepReport<D>,
-    names: [&str; 2],
+    x: &[f64],
+    material: impl Fn(usize) -> String,
+    step: u64,
+    t0: f64,
 ) -> Option<Breakdown> {
-    let p = &state.particles;
-    let w = order.windows(2).find(|w| p.x[w[1]][0] <= p.x[w[0]][0])?;
+    let w = order.windows(2).find(|w| x[w[1]] <= x[w[0]])?;
     let (a, b) = (w[0], w[1]);
-    let material = names
-        .get(usize::from(p.material[b]))
-        .map_or_else(|| p.material[b].to_string(), |n| n.to_string());
+    let material = material(b);
     Some(Breakdown {
         kind: "crossing".into(),
-        step: r.step,
-        time: r.t - r.dt,
+        step,
+        time: t0,
         particle: Some(b),
         material: Some(material.clone()),
-        x: Some(p.x[b][0]),
+        x: Some(x[b]),
         message: format!(
-            "step {}, t = {:.6e} s, particle {b} ({material}): passed through particle {a} (x = {:.6e} m, now behind it at {:.6e} m)",
-            r.step,
-            r.t - r.dt,
-            p.x[a][0],
-            p.x[b][0]
+            "step {step}, t = {t0:.6e} s, particle {b} ({material}): passed through particle {a} (x = {:.6e} m, now behind it at {:.6e} m)",
+            x[a], x[b]
         ),
     })
 }
@@ -179,9 +175,20 @@ fn breakdown<const D: usize>(e: &PhysicsError, state: &State<D>) -> Breakdown {
 
 impl<const D: usize> Observer<D> for Recorder<'_> {
     fn after_step(&mut self, state: &State<D>, r: &StepReport<D>) -> ControlFlow<()> {
-        if let Some(b) = crossing(&self.order, state, r, self.names) {
-            self.crossed = Some(b);
-            return ControlFlow::Break(());
+        if !self.order.is_empty() {
+            let p = &state.particles;
+            let x: Vec<f64> = p.x.iter().map(|x| x[0]).collect();
+            let names = self.names;
+            let material = |i: usize| {
+                let m = usize::from(p.material[i]);
+                names
+                    .get(m)
+                    .map_or_else(|| m.to_string(), |n| n.to_string())
+            };
+            if let Some(b) = crossing(&self.order, &x, material, r.step, r.t - r.dt) {
+                self.crossed = Some(b);
+                return ControlFlow::Break(());
+            }
         }
         let totals = state.particles.totals();
         self.history.extend_from_slice(&[
@@ -390,5 +397,29 @@ impl Stage for ImpactStage {
     }
     fn run_checked(&self, ctx: &StageContext) -> Result<(), StageError> {
         in_dimension!(self.config.geometry.dims, self, ctx)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn particles_passing_through_each_other_are_a_located_breakdown() {
+        // Particles 0, 2, 1 from left to right at the start; then 1 is behind 2.
+        let order = [0, 2, 1];
+        let name = |i: usize| if i < 2 { "water".into() } else { "gold".into() };
+        assert_eq!(crossing(&order, &[0.0, 3.0, 2.0], name, 7, 1e-9), None);
+        let b = crossing(&order, &[0.0, 1.5, 2.0], name, 7, 1e-9).unwrap();
+        assert_eq!(
+            (b.kind.as_str(), b.step, b.time, b.particle, b.x),
+            ("crossing", 7, 1e-9, Some(1), Some(1.5))
+        );
+        assert_eq!(b.material.as_deref(), Some("water"));
+        assert!(
+            b.message.contains("passed through particle 2"),
+            "{}",
+            b.message
+        );
     }
 }
