@@ -624,7 +624,7 @@ pub fn figures(entries: &[Entry], limits: &[Limit], dir: &Path) -> Result<Vec<Pa
         let stem = dir.join(format!("stability_{}", n + 1));
         outcome_maps(
             &stem,
-            &format!("Outcome of each run: {scheme} (CFL limit {limit})"),
+            &format!("Outcome of each run: {scheme} (CFL limit {limit} of the swept)"),
             "impact velocity v0 (m/s)",
             "CFL number",
             &panels,

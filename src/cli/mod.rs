@@ -1,6 +1,7 @@
 //! The command line (clap): turns arguments into options for the library and errors
 //! into exit codes: 0 done, 1 a stage failed, 2 bad input: `run`, `status`, `show`,
-//! `gc`, (in [`study`]) `study` and `figures`, and (in [`vtk`]) `vtk`.
+//! `gc`, (in [`study`]) `study` and `figures` (in [`stability`] for an experiment
+//! with a stability section), and (in [`vtk`]) `vtk`.
 
 mod stability;
 mod study;
