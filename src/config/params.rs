@@ -359,6 +359,10 @@ pub struct ImpactParams {
     /// CFL number, (0, 1].
     #[serde(default = "cfl")]
     pub cfl: f64,
+    /// Smoothing length over particle size, [1, 2] (1: the seed's h = d). Left out of
+    /// the serialised form at 1, so older files keep their keys.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub smoothing: f64,
     /// Scheme options.
     #[serde(default)]
     pub scheme: SchemeParams,
@@ -433,6 +437,13 @@ fn relax_damping() -> f64 {
 }
 fn yes() -> bool {
     true
+}
+/// The seed's smoothing length, h = d.
+fn one() -> f64 {
+    1.0
+}
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
 /// Monaghan's usual linear coefficient.
 fn alpha() -> f64 {

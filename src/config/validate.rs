@@ -351,6 +351,15 @@ pub fn check(c: &PipelineConfig) -> Result<(), Problem> {
             ),
         );
     }
+    if !(1.0..=2.0).contains(&i.smoothing) {
+        return fail(
+            "impact.smoothing",
+            format!(
+                "smoothing {} is outside [1, 2]: h below the particle size leaves a lattice without its nearest neighbours, above 2 D-wide supports smear every jump",
+                i.smoothing
+            ),
+        );
+    }
     scheme(&i.scheme)?;
     // Times relative to the contact are shifted by the moment the wall shock reaches
     // the suspension (as the impact stage shifts them).

@@ -36,7 +36,8 @@ pub struct Point<const D: usize> {
     pub c: f64,
     /// Hugoniot slope (Dukowicz B).
     pub b: f64,
-    /// Size (m/rho)^(1/D), m: the particle's share of the smoothing length.
+    /// Smoothing size eta (m/rho)^(1/D), m: the particle's share of the smoothing
+    /// length ([`Smoothing`]); the particle's own size is this over eta.
     pub d: f64,
 }
 
@@ -65,9 +66,24 @@ impl<const D: usize> Default for Gradient<D> {
     }
 }
 
+/// The smoothing length as a multiple of the particle size: h_ij = eta (d_i + d_j) / 2.
+/// 1 is the seed's h = d; more neighbours (eta 1.3: about 2.2x the pairs in 3D) keep a
+/// lattice compressed along one axis from rearranging sideways, which at eta = 1
+/// grows from round-off within a few ns behind a strong shock (tests/smoothing.rs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Smoothing(pub f64);
+
+impl Default for Smoothing {
+    fn default() -> Self {
+        Self(1.0)
+    }
+}
+
 /// Views, ghosts, grid and gradients of one evaluation.
 #[derive(Debug, Default)]
 pub struct Neighbourhood<const D: usize> {
+    /// h / d of every pair.
+    pub smoothing: Smoothing,
     /// Real particles (0..n_real) then ghosts.
     pub points: Vec<Point<D>>,
     /// The ghosts, in the order of `points[n_real..]`.
@@ -102,6 +118,7 @@ fn derive<const D: usize>(
     materials: &Materials,
     planes: &[WallPlane],
     i: usize,
+    eta: f64,
 ) -> Result<Point<D>, Failure> {
     let x = parts.x[i];
     let v = parts.v[i];
@@ -151,7 +168,7 @@ fn derive<const D: usize>(
         1 => vol,
         2 => vol.sqrt(),
         _ => vol.cbrt(),
-    };
+    } * eta;
     Ok(Point {
         x,
         v,
@@ -177,8 +194,11 @@ pub fn check_state<const D: usize>(
     let fail = (0..n.div_ceil(CHUNK))
         .into_par_iter()
         .map(|c| {
-            (c * CHUNK..((c + 1) * CHUNK).min(n))
-                .find_map(|i| derive(parts, materials, &planes, i).err().map(|f| (i, f)))
+            (c * CHUNK..((c + 1) * CHUNK).min(n)).find_map(|i| {
+                derive(parts, materials, &planes, i, 1.0)
+                    .err()
+                    .map(|f| (i, f))
+            })
         })
         .reduce(|| None, first_failure);
     match fail {
@@ -202,6 +222,7 @@ impl<const D: usize> Neighbourhood<D> {
         self.points.clear();
         self.points.reserve(n);
         let planes = &self.planes;
+        let eta = self.smoothing.0;
         let fail = {
             // Fill in fixed chunks; each chunk reports its own first failure.
             self.points.resize(
@@ -223,7 +244,7 @@ impl<const D: usize> Neighbourhood<D> {
                 .map(|(c, chunk)| {
                     for (k, slot) in chunk.iter_mut().enumerate() {
                         let i = c * CHUNK + k;
-                        match derive(parts, materials, planes, i) {
+                        match derive(parts, materials, planes, i, eta) {
                             Ok(p) => *slot = p,
                             Err(f) => return Some((i, f)),
                         }
@@ -278,6 +299,7 @@ impl<const D: usize> Neighbourhood<D> {
         let old_planes = std::mem::replace(&mut self.planes, wall_planes(domain, t));
         let reference = parts.x[0] - self.points[0].x;
         let planes = &self.planes;
+        let eta = self.smoothing.0;
         // Per chunk: first failure, largest deviation from the reference displacement,
         // largest growth of d, largest change of each wall gap.
         type Moves = (Option<ParticleFailure>, f64, f64, [f64; 2]);
@@ -293,7 +315,7 @@ impl<const D: usize> Neighbourhood<D> {
                 let mut m: Moves = (None, 0.0, 0.0, [0.0; 2]);
                 for (k, slot) in chunk.iter_mut().enumerate() {
                     let i = c * CHUNK + k;
-                    match derive(parts, materials, planes, i) {
+                    match derive(parts, materials, planes, i, eta) {
                         Ok(p) => {
                             let moved = p.x - slot.x;
                             m.1 = m.1.max((moved - reference).norm());

@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use super::domain::{Axis, Domain};
 use super::guard::{Failure, ParticleFailure, PhysicsError};
-use super::neighbourhood::{Neighbourhood, check_state};
+use super::neighbourhood::{Neighbourhood, Smoothing, check_state};
 use super::particles::{Materials, State};
 use super::scheme::{Rate, RateSummary, Scheme, WallExchange};
 use super::timestep::{Choice, TimeStepRule};
@@ -132,6 +132,12 @@ impl<const D: usize> Solver<D> {
             saved: Saved::default(),
             timings: Timings::default(),
         })
+    }
+
+    /// The same solver with smoothing length eta times the particle size (default 1).
+    pub fn with_smoothing(mut self, eta: Smoothing) -> Self {
+        self.hood.smoothing = eta;
+        self
     }
 
     fn locate(&self, state: &State<D>, (particle, failure): ParticleFailure) -> PhysicsError {

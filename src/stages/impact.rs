@@ -31,6 +31,7 @@ use crate::io::schema;
 use crate::physics::mixture::contact_time;
 use crate::sph::Vector;
 use crate::sph::guard::PhysicsError;
+use crate::sph::neighbourhood::Smoothing;
 use crate::sph::particles::State;
 use crate::sph::scheme::{
     ContactConfig, ContactSph, EnergySplit, Limiter, MonaghanConfig, MonaghanForm, MonaghanSph,
@@ -333,7 +334,8 @@ impl ImpactStage {
                 cfl: p.cfl,
                 ..TimeStepRule::default()
             },
-        )?;
+        )?
+        .with_smoothing(Smoothing(p.smoothing));
         let mut targets: Vec<f64> = p.snapshots.iter().map(|t| t + shift).collect();
         targets.push(p.t_end);
         targets.sort_by(f64::total_cmp);

@@ -294,7 +294,7 @@ impl ContactSph {
             rate.drho = -2.0 * pi.rho * a.drho;
             rate.dv = a.dv * two_over_rho;
             rate.de = a.de * two_over_rho;
-            a.tighten(&mut summary, i, pi, rate.drho);
+            a.tighten(&mut summary, i, pi, rate.drho, hood.smoothing.0);
         }
         summary
     }

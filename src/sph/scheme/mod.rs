@@ -152,13 +152,15 @@ impl<const D: usize> PairSums<D> {
     }
 
     /// Tighten `summary`'s time scales with particle i's (point `pi`, final density
-    /// rate `drho`): d / the largest signal speed (d / c with no pair), the pair-closing
-    /// time, and rho / |drho/dt|.
-    fn tighten(&self, summary: &mut RateSummary<D>, i: usize, pi: &Point<D>, drho: f64) {
+    /// rate `drho`, smoothing `eta`): its size d / the largest signal speed (d / c with
+    /// no pair), the pair-closing time, and rho / |drho/dt|. The size is the particle's
+    /// own, not its smoothing size, so the CFL step does not grow with eta.
+    fn tighten(&self, summary: &mut RateSummary<D>, i: usize, pi: &Point<D>, drho: f64, eta: f64) {
+        let d = pi.d / eta;
         if self.signal > 0.0 {
-            summary.scales.signal.tighten(pi.d / self.signal, i);
+            summary.scales.signal.tighten(d / self.signal, i);
         } else if pi.c > 0.0 {
-            summary.scales.signal.tighten(pi.d / pi.c, i);
+            summary.scales.signal.tighten(d / pi.c, i);
         }
         summary.scales.pair.tighten(self.closing_dt, i);
         if drho != 0.0 {

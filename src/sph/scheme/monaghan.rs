@@ -294,7 +294,7 @@ impl MonaghanSph {
             rate.drho = a.drho;
             rate.dv = a.dv;
             rate.de = a.de;
-            a.tighten(&mut summary, i, pi, rate.drho);
+            a.tighten(&mut summary, i, pi, rate.drho, hood.smoothing.0);
         }
         summary
     }
