@@ -12,8 +12,9 @@
 #   and with 24 um a zone of 5 D behind the front stays clean until 3.3 ns after the
 #   shock enters the suspension, when 7.3 D of suspension is shocked; a longer zone is
 #   reported as a lower bound ("L >= ...").
-# - t_end = 1.8 ns after the shock enters the suspension (5.7 ns), because the solver
-#   does not yet hold this scene longer (open problems, in the issue notes):
+# - t_end = 3.3 ns after the shock enters the suspension (7.2 ns): the last snapshot
+#   the reflection bound leaves clean is 3.0 ns after it. With the seed's defaults
+#   (h = d, the star energy split) the solver did not hold this scene past 5.94 ns:
 #   - with t_end = 7.1 ns the run failed at 5.94 ns (step 1095): a gold particle in the
 #     shocked suspension reached rho = 33 094 kg/m3 (rho/rho0 1.71) with a negative
 #     internal energy (-2.5e5 J/kg), where the seed's Grueneisen form has c^2 < 0;
@@ -32,8 +33,8 @@
 #     rho/rho0 = 1.87, past the seed EOS's imaginary sound speed. A 1D column does
 #     neither, so the cause is three-dimensional: the uniaxially compressed lattice
 #     rearranging.
-#   So the relaxation zone can be followed over about 4 D of shocked suspension only,
-#   and lengths beyond that are reported as lower bounds.
+#   With `smoothing: 1.3` (h = 1.3 d, tests/smoothing.rs) as well, the run reaches
+#   7.2 ns (21 min on 2 shared cores): the zone now ends inside the shocked suspension.
 # - Suspension L_fM = 16 um instead of 150 um: the front crosses about 6 um of it by
 #   t_end, and the right wall (moving with the suspension) sees nothing before then.
 # - 5 particles per D instead of 15: the one reduction that changes the physics, since
@@ -63,12 +64,18 @@ relax:
   p0: 0.0
 impact:
   v0: 2000.0
-  t_end: 5.7e-9
+  t_end: 7.2e-9
   snapshots_from_contact: true
-  snapshots: [0.8e-9, 1.2e-9, 1.5e-9, 1.8e-9]
+  snapshots: [0.8e-9, 1.2e-9, 1.8e-9, 2.4e-9, 3.0e-9, 3.3e-9]
   cfl: 0.3
+  # Both off the seed's defaults, both for the reasons above: h = 1.3 d keeps the
+  # compressed 3D lattice from rearranging (the wall-layer failure), and the centred
+  # energy split keeps internal energies on their own P dV path (the negative-energy
+  # failure). Together the run reaches t_end.
+  smoothing: 1.3
   scheme:
     order: first
+    energy: centred
   series_count: 250
   checkpoint_interval: 0.5e-9
 average:

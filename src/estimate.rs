@@ -87,10 +87,11 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
         OrderName::First => 0,
         OrderName::Second => 1,
     };
+    // The pair count, which sets the cost per step, grows as h^D.
     let rate = match threads {
         0 | 1 => THROUGHPUT[order][0],
         t => THROUGHPUT[order][1] * t as f64 / 2.0,
-    };
+    } / i.smoothing.powi(g.dims as i32);
     let n = particles as f64;
     // Each snapshot: position, velocity (D each), density, energy; mass and material once.
     let per_snapshot = n * (2 * g.dims as usize + 2) as f64 * 8.0;
