@@ -5,7 +5,7 @@
 //! against particle-steps, log-log) let a user read off which scheme reaches a wanted
 //! accuracy at the lowest cost.
 
-use crate::config::experiment::{Convergence, Experiment};
+use crate::config::experiment::{Combination, Convergence, Experiment, plain};
 use crate::io::results::{Column, write_results};
 use crate::io::schema::VarSpec;
 use crate::study::Summary;
@@ -56,21 +56,9 @@ pub fn lines(exp: &Experiment, summary: &Summary) -> Vec<Line> {
         .iter()
         .position(|p| *p == spec.along)
         .expect("the experiment checked that `along` is swept");
-    // The line of each row: its swept values other than the resolution.
-    let key = |k: usize| -> Vec<String> {
-        let values = &summary.rows[k].values;
-        (0..values.len())
-            .filter(|&p| p != along)
-            .map(|p| values[p].clone())
-            .collect()
-    };
-    let mut keys: Vec<Vec<String>> = vec![];
-    for k in 0..summary.rows.len() {
-        let key = key(k);
-        if !keys.contains(&key) {
-            keys.push(key);
-        }
-    }
+    // The line of each run: its swept values other than the resolution.
+    let (line_of, lines) = exp.combinations(|n| n != spec.along);
+    let columns = summary.columns();
     let column = |name: &str| summary.column(name);
     let [steps, wall] = ["particle_steps", "impact_wall_time"].map(column);
     let resolution: Vec<f64> = summary
@@ -83,17 +71,17 @@ pub fn lines(exp: &Experiment, summary: &Summary) -> Vec<Line> {
         let in_case: Vec<usize> = (0..summary.rows.len())
             .filter(|&k| exp.runs[k].case == c)
             .collect();
-        for (l, line_key) in keys.iter().enumerate() {
+        for (l, line) in lines.iter().enumerate() {
             let mut rows: Vec<usize> = in_case
                 .iter()
                 .copied()
-                .filter(|&k| key(k) == *line_key)
+                .filter(|&k| line_of[k] == l)
                 .collect();
             if rows.is_empty() {
                 continue;
             }
             rows.sort_by(|&a, &b| resolution[a].total_cmp(&resolution[b]));
-            let label = label(spec, l, line_key);
+            let label = label(spec, l, line);
             let point = |k: usize, error: f64| Point {
                 resolution: resolution[k],
                 particle_steps: steps[k],
@@ -102,7 +90,7 @@ pub fn lines(exp: &Experiment, summary: &Summary) -> Vec<Line> {
             };
             for quantity in &case.errors {
                 let relative = format!("{quantity}_relative_difference");
-                let values = if summary.columns().contains(quantity) {
+                let values = if columns.contains(quantity) {
                     column(quantity)
                 } else {
                     column(&relative)
@@ -134,12 +122,10 @@ pub fn lines(exp: &Experiment, summary: &Summary) -> Vec<Line> {
 }
 
 /// Label `l` of the spec, else the line's values joined.
-fn label(spec: &Convergence, l: usize, values: &[String]) -> String {
+fn label(spec: &Convergence, l: usize, line: &Combination) -> String {
     spec.labels.get(l).cloned().unwrap_or_else(|| {
-        values
-            .iter()
-            .filter(|v| !v.is_empty())
-            .cloned()
+        line.iter()
+            .map(|(_, v)| plain(v))
             .collect::<Vec<_>>()
             .join(" ")
     })

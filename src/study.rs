@@ -4,11 +4,10 @@
 //! read from the runs' analysis outputs (so `figures` redraws it from the cache,
 //! computing nothing).
 
-use crate::config::experiment::Experiment;
+use crate::config::experiment::{Experiment, plain};
 use crate::engine::runner::{EngineError, RunOptions, StageReport};
-use crate::engine::store::Manifest;
-use crate::engine::store::Store;
-use crate::io::nc::{dimension_length, global_attributes};
+use crate::engine::store::{Store, read_manifest};
+use crate::io::nc::{dimension_lengths, global_attributes};
 use crate::io::results::{Column, write_results};
 use crate::io::schema::VarSpec;
 use crate::stages::registry;
@@ -64,8 +63,6 @@ pub const COST: [(&str, &str); 4] = [
 /// A study's results.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
-    /// Whether the experiment has several cases (then the CSV starts with `case`).
-    pub has_cases: bool,
     /// Swept parameter paths.
     pub parameters: Vec<String>,
     /// One row per run, in sweep order.
@@ -90,27 +87,11 @@ pub fn run(
             "run {}/{}: {}",
             k + 1,
             exp.runs.len(),
-            describe(&r.values)
+            r.describe()
         ));
         all.push(pipeline.run(store, options, &mut progress)?);
     }
     Ok(all)
-}
-
-/// `path = value, ...` for a run's swept values.
-pub fn describe(values: &[(String, serde_yaml::Value)]) -> String {
-    values
-        .iter()
-        .map(|(n, v)| format!("{n} = {}", plain(v)))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-fn plain(v: &serde_yaml::Value) -> String {
-    serde_yaml::to_string(v)
-        .unwrap_or_default()
-        .trim()
-        .to_string()
 }
 
 /// The summary of `exp` from the outputs of its runs, in run order.
@@ -177,7 +158,6 @@ pub fn collect(exp: &Experiment, files: &[RunFiles]) -> Result<Summary, String> 
         });
     }
     Ok(Summary {
-        has_cases: exp.cases.len() > 1,
         parameters: exp.parameters.clone(),
         rows,
     })
@@ -185,13 +165,8 @@ pub fn collect(exp: &Experiment, files: &[RunFiles]) -> Result<Summary, String> 
 
 /// The [`COST`] columns of a run from its impact output and manifest.
 fn cost(impact: &Path) -> Result<Vec<(String, f64)>, String> {
-    let particles = dimension_length(impact, "particle")? as f64;
-    let steps = dimension_length(impact, "step")? as f64;
-    let manifest = impact.with_file_name("manifest.json");
-    let text =
-        std::fs::read_to_string(&manifest).map_err(|e| format!("{}: {e}", manifest.display()))?;
-    let m: Manifest =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", manifest.display()))?;
+    let [particles, steps] = dimension_lengths(impact, ["particle", "step"])?.map(|n| n as f64);
+    let m = read_manifest(impact.parent().unwrap_or(Path::new(".")))?;
     Ok(vec![
         ("particles".into(), particles),
         ("steps".into(), steps),
@@ -201,6 +176,11 @@ fn cost(impact: &Path) -> Result<Vec<(String, f64)>, String> {
 }
 
 impl Summary {
+    /// Whether the rows come from several cases (then the CSV starts with `case`).
+    pub fn has_cases(&self) -> bool {
+        self.rows.iter().any(|r| r.case != self.rows[0].case)
+    }
+
     /// Every numeric column name, in first-seen order.
     pub fn columns(&self) -> Vec<String> {
         let mut out: Vec<String> = vec![];
@@ -231,7 +211,7 @@ impl Summary {
     pub fn csv(&self) -> String {
         let columns = self.columns();
         let mut out = String::new();
-        let case = self.has_cases.then(|| "case".to_string());
+        let case = self.has_cases().then(|| "case".to_string());
         let header: Vec<&str> = case
             .iter()
             .chain(&self.parameters)

@@ -10,12 +10,11 @@
 
 mod common;
 
-use common::process::mesoshock;
+use common::process::{mesoshock, printed_output};
 use common::{check_books, piston, rel, wall_impact};
 use mesoshock::io::netcdf::{read_snapshot, snapshot_times};
 use mesoshock::physics::material::Material;
 use mesoshock::sph::scheme::{ContactConfig, ContactSph, EnergySplit};
-use std::path::PathBuf;
 
 fn centred() -> Box<ContactSph> {
     Box::new(ContactSph::new(ContactConfig {
@@ -49,11 +48,7 @@ fn lowest_internal_energy(split: &str) -> f64 {
     std::fs::write(d.join("scene.yaml"), SCENE.replace("SPLIT", split)).unwrap();
     let (code, out, err) = mesoshock(d, &["run", "scene.yaml", "--until", "impact"]);
     assert_eq!(code, 0, "{out}\n{err}");
-    let impact: PathBuf = out
-        .lines()
-        .find_map(|l| l.strip_prefix("impact: "))
-        .map(|p| d.join(p))
-        .expect("the run prints the impact's output");
+    let impact = printed_output(d, &out, "impact");
     let k = snapshot_times(&impact).unwrap().len() - 1;
     let state = read_snapshot::<2>(&impact, k).unwrap();
     let p = &state.particles;

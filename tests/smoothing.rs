@@ -8,10 +8,9 @@
 
 mod common;
 
-use common::process::mesoshock;
+use common::process::{mesoshock, printed_output as output};
 use mesoshock::io::nc::read_number;
 use mesoshock::io::netcdf::{read_snapshot, read_state, snapshot_times};
-use std::path::{Path, PathBuf};
 
 /// 5 per D, 24 um of water with 8 um more behind it (phi = 0: water alone), 1.2 um
 /// (6 particles) across, hit at 2000 m/s, run for 3.2 ns (the shock reaches the right
@@ -34,13 +33,6 @@ impact:
 
 const SPACING: f64 = 0.2e-6;
 const CROSS: f64 = 1.2e-6;
-
-fn output(dir: &Path, out: &str, stage: &str) -> PathBuf {
-    out.lines()
-        .find_map(|l| l.strip_prefix(&format!("{stage}: ")))
-        .map(|p| dir.join(p))
-        .unwrap_or_else(|| panic!("the run prints the {stage} output"))
-}
 
 /// (largest sideways displacement within 2 um of the wall in spacings, the analysis's
 /// water plateau pressure in Pa) at smoothing `eta`.

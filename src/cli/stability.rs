@@ -11,7 +11,6 @@ use crate::config::experiment::{Experiment, Stability};
 use crate::engine::runner::RunOptions;
 use crate::engine::store::Store;
 use crate::stability::{self, Entry, Outcome};
-use crate::study;
 
 /// The entry of every run of `exp`, computing what the cache lacks when `compute`
 /// (else a run with neither a failure record nor an analysis is named and exit 1).
@@ -26,12 +25,7 @@ pub fn entries(
     let mut out = vec![];
     for (k, r) in exp.runs.iter().enumerate() {
         let (p, keys) = pipeline_of(&r.config)?;
-        let what = format!(
-            "run {}/{}: {}",
-            k + 1,
-            exp.runs.len(),
-            study::describe(&r.values)
-        );
+        let what = format!("run {}/{}: {}", k + 1, exp.runs.len(), r.describe());
         let recorded = p.stages.iter().zip(&keys).find_map(|(s, key)| {
             store
                 .recorded_failure(s.name(), key)

@@ -36,7 +36,7 @@ pub fn run_study(
             println!(
                 "run {}: {} (analysis {})",
                 k + 1,
-                study::describe(&r.values),
+                r.describe(),
                 keys.last().map(|k| k.0.as_str()).unwrap_or("")
             );
         }

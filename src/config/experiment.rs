@@ -169,7 +169,53 @@ pub struct Experiment {
     pub stability: Option<Stability>,
 }
 
+/// A swept value as written (YAML, trimmed).
+pub fn plain(v: &Value) -> String {
+    serde_yaml::to_string(v)
+        .unwrap_or_default()
+        .trim()
+        .to_string()
+}
+
+/// `path = value, ...` for a run's swept values.
+pub fn describe<'a>(values: impl IntoIterator<Item = (&'a String, &'a Value)>) -> String {
+    values
+        .into_iter()
+        .map(|(n, v)| format!("{n} = {}", plain(v)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The swept values of one group of runs: (path, value) in the run's order.
+pub type Combination = Vec<(String, Value)>;
+
+impl Experiment {
+    /// The group of each run, by its values of the swept parameters `keep` selects
+    /// (the scheme of a convergence line or a stability chart): runs with equal values
+    /// share a group, numbered in the order their first run appears; and the groups.
+    pub fn combinations(&self, keep: impl Fn(&str) -> bool) -> (Vec<usize>, Vec<Combination>) {
+        let mut groups: Vec<Combination> = vec![];
+        let of_run = self
+            .runs
+            .iter()
+            .map(|r| {
+                let c: Combination = r.values.iter().filter(|(n, _)| keep(n)).cloned().collect();
+                groups.iter().position(|g| *g == c).unwrap_or_else(|| {
+                    groups.push(c);
+                    groups.len() - 1
+                })
+            })
+            .collect();
+        (of_run, groups)
+    }
+}
+
 impl Run {
+    /// `path = value, ...` for this run's swept values.
+    pub fn describe(&self) -> String {
+        describe(self.values.iter().map(|(n, v)| (n, v)))
+    }
+
     /// The value this run gives swept parameter `name`, if it sweeps it.
     pub fn value(&self, name: &str) -> Option<&Value> {
         self.values.iter().find(|(n, _)| n == name).map(|(_, v)| v)
@@ -621,26 +667,19 @@ fn expand(
                     (*w, n.clone())
                 })
         };
-        let described = row
-            .iter()
-            .map(|(n, x, _)| {
-                let x = serde_yaml::to_string(x).unwrap_or_default();
-                format!("{n} = {}", x.trim())
-            })
-            .collect::<Vec<_>>()
-            .join(", ");
+        let described = || describe(row.iter().map(|(n, x, _)| (n, x)));
         let config: PipelineConfig = serde_yaml::from_value(v).map_err(|e| {
             let why = e.to_string();
             let (w, name) = culprit(&why);
             w.place
-                .error(w.section, &name, format!("run with {described}: {why}"))
+                .error(w.section, &name, format!("run with {}: {why}", described()))
         })?;
         validate::check(&config).map_err(|(field, message)| {
             let (w, name) = culprit(&field);
             w.place.error(
                 w.section,
                 &name,
-                format!("run with {described}: {field}: {message}"),
+                format!("run with {}: {field}: {message}", described()),
             )
         })?;
         runs.push(Run {

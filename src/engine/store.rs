@@ -60,6 +60,19 @@ pub struct Store {
     root: PathBuf,
 }
 
+/// The manifest's file name in an artifact folder.
+const MANIFEST: &str = "manifest.json";
+
+/// The manifest of the artifact folder `dir`, unchecked (no hash of the output); an
+/// error names the file.
+pub fn read_manifest(dir: &Path) -> Result<Manifest, String> {
+    let path = dir.join(MANIFEST);
+    fs::read_to_string(&path)
+        .map_err(|e| e.to_string())
+        .and_then(|t| serde_json::from_str(&t).map_err(|e| e.to_string()))
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
 /// blake3 of a file and its size.
 pub fn hash_file(path: &Path) -> io::Result<(String, u64)> {
     let mut f = fs::File::open(path)?;
@@ -115,13 +128,10 @@ impl Store {
         if !dir.exists() {
             return Lookup::Missing;
         }
-        let manifest_path = dir.join("manifest.json");
-        let manifest: Manifest = match fs::read_to_string(&manifest_path)
-            .map_err(|e| e.to_string())
-            .and_then(|t| serde_json::from_str(&t).map_err(|e| e.to_string()))
-        {
+        let manifest_path = dir.join(MANIFEST);
+        let manifest = match read_manifest(&dir) {
             Ok(m) => m,
-            Err(e) => return Lookup::Corrupt(format!("{}: {e}", manifest_path.display())),
+            Err(e) => return Lookup::Corrupt(e),
         };
         if manifest.key != key.0 || manifest.stage != stage {
             return Lookup::Corrupt(format!(
@@ -154,11 +164,7 @@ impl Store {
     pub fn changed_since_latest(&self, stage: &str, current: &str) -> Option<Vec<String>> {
         let mut latest: Option<Manifest> = None;
         for entry in fs::read_dir(self.root.join(stage)).ok()?.flatten() {
-            let path = entry.path().join("manifest.json");
-            let Ok(text) = fs::read_to_string(&path) else {
-                continue;
-            };
-            let Ok(m) = serde_json::from_str::<Manifest>(&text) else {
+            let Ok(m) = read_manifest(&entry.path()) else {
                 continue;
             };
             if latest.as_ref().is_none_or(|l| m.finished > l.finished) {
@@ -208,7 +214,7 @@ impl Store {
         let tmp = partial.join("manifest.json.tmp");
         fs::write(&tmp, text)?;
         fs::File::open(&tmp)?.sync_all()?;
-        fs::rename(&tmp, partial.join("manifest.json"))?;
+        fs::rename(&tmp, partial.join(MANIFEST))?;
         let dir = self.artifact_dir(stage, key);
         if dir.exists() {
             fs::remove_dir_all(&partial)?;

@@ -4,11 +4,10 @@ use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::{
-    FONT, Figure, PANEL_HEIGHT, TITLE_HEIGHT, Ticks, WIDTH, Y_LABEL_AREA, finite_range, text,
-    titled, widen,
+    FONT, Figure, PANEL_HEIGHT, TITLE_HEIGHT, Ticks, WIDTH, Y_LABEL_AREA, captioned, finite_range,
+    text, titled, widen,
 };
 
 /// One heat map over a grid of cell centres.
@@ -72,8 +71,6 @@ pub fn maps(
 const MAX_CELLS: (usize, usize) = (500, 250);
 /// Width of the colour bar strip at the right of each map, labels included.
 const BAR_WIDTH: u32 = 135;
-/// Height of each map's caption strip.
-const CAPTION_HEIGHT: u32 = 26;
 /// Colour of NaN cells.
 const NAN_GREY: RGBColor = RGBColor(170, 170, 170);
 /// Matplotlib's viridis at 0, 0.1, ..., 1; interpolated linearly in between.
@@ -150,24 +147,12 @@ impl MapFigure<'_> {
             .collect();
         let colour = |l: Option<usize>| l.map_or(NAN_GREY, |l| colours[l]);
 
-        let (caption, body) = area.split_vertically(CAPTION_HEIGHT);
-        let (main, bar) = body.split_horizontally(WIDTH - BAR_WIDTH);
         let title = match range {
             Some(_) => map.title.clone(),
             None => format!("{} (no data)", map.title),
         };
-        // Centred over the plot area (left margin and label area to right margin).
-        let centre = (10 + Y_LABEL_AREA + WIDTH - BAR_WIDTH - 20) as i32 / 2;
-        caption
-            .draw_text(
-                &title,
-                &(FONT, 19)
-                    .into_font()
-                    .color(&BLACK)
-                    .pos(Pos::new(HPos::Center, VPos::Center)),
-                (centre, CAPTION_HEIGHT as i32 / 2),
-            )
-            .map_err(text)?;
+        let body = captioned(area, &title, WIDTH - BAR_WIDTH)?;
+        let (main, bar) = body.split_horizontally(WIDTH - BAR_WIDTH);
 
         let span = |e: &[f64]| {
             let (a, b) = finite_range(e.iter().copied()).unwrap_or((0.0, 1.0));

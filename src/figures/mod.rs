@@ -112,6 +112,31 @@ fn titled<DB: DrawingBackend>(
     Ok(rest)
 }
 
+/// Height of a panel's caption strip in pixels.
+const CAPTION_HEIGHT: u32 = 26;
+
+/// Writes `caption` over a panel whose plot takes the left `plot_width` pixels (the
+/// rest is a colour bar or legend), centred over the plot area (left margin and label
+/// area to the right margin); returns the area below the caption.
+fn captioned<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    caption: &str,
+    plot_width: u32,
+) -> Result<DrawingArea<DB, Shift>, String> {
+    let (top, body) = area.split_vertically(CAPTION_HEIGHT);
+    let centre = (10 + Y_LABEL_AREA + plot_width - 20) as i32 / 2;
+    top.draw_text(
+        caption,
+        &(FONT, 19)
+            .into_font()
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Center)),
+        (centre, CAPTION_HEIGHT as i32 / 2),
+    )
+    .map_err(text)?;
+    Ok(body)
+}
+
 /// Turns a plotters error into text.
 fn text(e: impl std::fmt::Display) -> String {
     e.to_string()

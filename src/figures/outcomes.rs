@@ -9,7 +9,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::{FONT, Figure, PANEL_HEIGHT, TITLE_HEIGHT, WIDTH, Y_LABEL_AREA, text, titled};
+use super::{
+    FONT, Figure, PANEL_HEIGHT, TITLE_HEIGHT, WIDTH, Y_LABEL_AREA, captioned, text, titled,
+};
 
 /// One category of outcome: its legend label and colour.
 #[derive(Clone, Debug, PartialEq)]
@@ -75,8 +77,6 @@ pub fn outcome_maps(
 
 /// Width of the legend strip at the right.
 const LEGEND_WIDTH: u32 = 210;
-/// Height of each panel's caption strip.
-const CAPTION_HEIGHT: u32 = 26;
 
 struct OutcomeFigure<'a> {
     title: &'a str,
@@ -112,18 +112,7 @@ impl OutcomeFigure<'_> {
         area: &DrawingArea<DB, Shift>,
         p: &OutcomePanel,
     ) -> Result<(), String> {
-        let (caption, body) = area.split_vertically(CAPTION_HEIGHT);
-        let centre = (10 + Y_LABEL_AREA + WIDTH - LEGEND_WIDTH - 20) as i32 / 2;
-        caption
-            .draw_text(
-                &p.title,
-                &(FONT, 19)
-                    .into_font()
-                    .color(&BLACK)
-                    .pos(Pos::new(HPos::Center, VPos::Center)),
-                (centre, CAPTION_HEIGHT as i32 / 2),
-            )
-            .map_err(text)?;
+        let body = captioned(area, &p.title, WIDTH - LEGEND_WIDTH)?;
         let (nx, ny) = (p.x.len(), p.y.len());
         let mut chart = ChartBuilder::on(&body)
             .margin_left(10)

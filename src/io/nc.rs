@@ -83,12 +83,20 @@ pub fn read_column(path: &Path, name: &str) -> Result<Vec<f64>, String> {
     values(&open(path)?, path, name)
 }
 
-/// Length of dimension `name` of a file.
-pub fn dimension_length(path: &Path, name: &str) -> Result<usize, String> {
-    open(path)?
-        .dimension(name)
-        .map(|d| d.len())
-        .ok_or_else(|| format!("{}: no dimension '{name}'", path.display()))
+/// Lengths of dimensions `names` of a file, read with one open.
+pub fn dimension_lengths<const N: usize>(
+    path: &Path,
+    names: [&str; N],
+) -> Result<[usize; N], String> {
+    let f = open(path)?;
+    let mut out = [0; N];
+    for (len, name) in out.iter_mut().zip(names) {
+        *len = f
+            .dimension(name)
+            .map(|d| d.len())
+            .ok_or_else(|| format!("{}: no dimension '{name}'", path.display()))?;
+    }
+    Ok(out)
 }
 
 /// Numeric global attribute `name` of a file (a number, or text that parses as one).

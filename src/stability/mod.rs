@@ -12,7 +12,7 @@
 //! charts drawn by [`chart`].
 
 use crate::config::PipelineConfig;
-use crate::config::experiment::{Experiment, Run, Stability};
+use crate::config::experiment::{Experiment, Stability, plain};
 use crate::engine::stage::Breakdown;
 use crate::io::nc::global_attributes;
 use crate::stages::{scene, slab::SlabExact, waves::Waves};
@@ -162,30 +162,19 @@ pub struct Entry {
 /// The chart label of run `r`: its swept impact.scheme.* values, named by
 /// `st.labels` in the order the combinations first appear, else joined.
 pub fn scheme_labels(exp: &Experiment, st: &Stability) -> Vec<String> {
-    let combination = |r: &Run| -> Vec<String> {
-        r.values
-            .iter()
-            .filter(|(n, _)| n.starts_with("impact.scheme."))
-            .map(|(n, v)| {
-                let v = serde_yaml::to_string(v).unwrap_or_default();
-                format!("{}={}", &n["impact.scheme.".len()..], v.trim())
-            })
-            .collect()
-    };
-    let mut seen: Vec<Vec<String>> = vec![];
-    exp.runs
-        .iter()
-        .map(|r| {
-            let c = combination(r);
-            let k = seen.iter().position(|s| *s == c).unwrap_or_else(|| {
-                seen.push(c.clone());
-                seen.len() - 1
-            });
+    let (of_run, groups) = exp.combinations(|n| n.starts_with("impact.scheme."));
+    of_run
+        .into_iter()
+        .map(|k| {
             st.labels.get(k).cloned().unwrap_or_else(|| {
-                if c.is_empty() {
+                if groups[k].is_empty() {
                     "default scheme".into()
                 } else {
-                    c.join(", ")
+                    groups[k]
+                        .iter()
+                        .map(|(n, v)| format!("{}={}", &n["impact.scheme.".len()..], plain(v)))
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 }
             })
         })

@@ -16,3 +16,12 @@ pub fn mesoshock(dir: &Path, args: &[&str]) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// The path a `mesoshock run` in `dir` printed for `stage`'s output on `stdout`.
+pub fn printed_output(dir: &Path, stdout: &str, stage: &str) -> std::path::PathBuf {
+    stdout
+        .lines()
+        .find_map(|l| l.strip_prefix(&format!("{stage}: ")))
+        .map(|p| dir.join(p))
+        .unwrap_or_else(|| panic!("the run prints no {stage} output in {stdout}"))
+}
