@@ -5,7 +5,7 @@
 //! in neighbour search, and bytes per particle; then a size sweep.
 //!
 //! `cargo bench --bench throughput` runs it all; `-- quick` a reduced version;
-//! `-- N` only the 1 M scene with N steps per row.
+//! `-- N` only the 1 M scene with N steps per row; `-- first` first order only.
 
 use std::time::Instant;
 
@@ -33,7 +33,8 @@ struct Scene {
 fn scene(n: usize) -> Scene {
     let spacing = D_SPHERE / PER_D as f64;
     let ny = 4 * PER_D;
-    let nx = (n / (ny * ny)).max(8);
+    // Random addition reaches phi = 0.3 only in a box a few spheres long.
+    let nx = (n / (ny * ny)).max(3 * PER_D);
     let lx = nx as f64 * spacing;
     let ly = ny as f64 * spacing;
     let g = GeometryParams {
@@ -133,6 +134,12 @@ fn main() {
         .filter(|a| a != "--bench")
         .collect();
     let quick = args.iter().any(|a| a == "quick");
+    // `first`: first order only (comparisons between builds).
+    let orders: &[Order] = if args.iter().any(|a| a == "first") {
+        &[Order::First]
+    } else {
+        &[Order::First, Order::Second]
+    };
     let steps: usize = args
         .iter()
         .find_map(|a| a.parse().ok())
@@ -159,7 +166,7 @@ fn main() {
         "pair share",
         "bytes/part"
     );
-    for order in [Order::First, Order::Second] {
+    for &order in orders {
         for threads in [1, 2] {
             let r = measure(&sc, order, threads, steps);
             println!(
@@ -189,13 +196,13 @@ fn main() {
         "particles", "particle-steps/s", "core-ns/step", "bytes/part"
     );
     let sizes: &[usize] = if quick {
-        &[30_000, 100_000]
+        &[200_000]
     } else {
-        &[30_000, 100_000, 300_000, 1_000_000, 2_000_000]
+        &[200_000, 500_000, 1_000_000, 2_000_000]
     };
     for &n in sizes {
         let sc = scene(n);
-        let s = if n <= 100_000 { steps * 10 } else { steps };
+        let s = if n <= 200_000 { steps * 4 } else { steps };
         let r = measure(&sc, Order::First, 2, s);
         println!(
             "{:>9} {:>16.3e} {:>14.1} {:>10.0}",

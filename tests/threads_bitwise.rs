@@ -1,13 +1,14 @@
 //! Thread-count independence (src/lib.rs invariant: "same inputs give the same bits
-//! for any thread count"): every parallel loop works in fixed chunks of
-//! `mesoshock::sph::CHUNK` particles and combines per-chunk results in chunk order, so
-//! one thread and two threads must give the same state to the last bit.
+//! for any thread count"): every parallel loop works in fixed chunks (of
+//! `mesoshock::sph::CHUNK` particles, and the pair loops in pair chunks whose size
+//! depends on the particle count alone) and combines per-chunk results in chunk order,
+//! so one thread and two threads must give the same state to the last bit.
 
 mod common;
 
 use common::spheres::*;
 use common::*;
-use mesoshock::sph::CHUNK;
+use mesoshock::sph::neighbourhood::pair_chunk;
 use mesoshock::sph::scheme::{Limiter, Order};
 
 /// The whole state after 30 steps (x, v, rho, e_tot of every particle) and every
@@ -20,11 +21,9 @@ fn three_d_spheres_identical_on_one_and_two_threads() {
     let s = scene();
     let n = s.particles.len();
     let n_gold = s.particles.material.iter().filter(|&&m| m == 1).count();
-    println!(
-        "{n} particles ({n_gold} gold), {} chunks",
-        n.div_ceil(CHUNK)
-    );
-    assert!(n > 2 * CHUNK, "the scene must span more than two chunks");
+    let chunks = n.div_ceil(pair_chunk(n));
+    println!("{n} particles ({n_gold} gold), {chunks} pair chunks");
+    assert!(chunks > 2, "the scene must span more than two pair chunks");
     assert!(n_gold > 100, "too little gold: {n_gold}");
     for order in [Order::First, Order::Second] {
         let (a, ra) = run_on(1, &format!("{order:?}"), contact(order, Limiter::Minmod));

@@ -24,6 +24,8 @@ pub type Vector<const D: usize> = nalgebra::SVector<f64, D>;
 /// A D x D matrix (velocity gradients, 1/s).
 pub type Matrix<const D: usize> = nalgebra::SMatrix<f64, D, D>;
 
-/// Particles per chunk in every parallel loop: fixed, so the partition (and any
-/// per-chunk partial sums combined in chunk order) is the same for every thread count.
+/// Particles per chunk in every parallel loop over particles: fixed, so the partition
+/// (and any per-chunk partial sums combined in chunk order) is the same for every
+/// thread count. Pair loops use larger chunks, [`neighbourhood::pair_chunk`], a
+/// function of the particle count alone.
 pub const CHUNK: usize = 4096;

@@ -18,6 +18,7 @@ use super::{CHUNK, Matrix, Vector};
 /// lists of a step's first stage still hold at its second.
 pub const SKIN: f64 = 0.15;
 use crate::physics::kernel::WendlandC2;
+use crate::physics::riemann::{RiemannSide, Vertex};
 
 /// One point as its neighbours see it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,6 +40,8 @@ pub struct Point<const D: usize> {
     /// Smoothing size eta (m/rho)^(1/D), m: the particle's share of the smoothing
     /// length ([`Smoothing`]); the particle's own size is this over eta.
     pub d: f64,
+    /// The vertex offsets of the particle's two-shock curve, for the pair solver.
+    pub vertex: Vertex,
 }
 
 impl<const D: usize> Positioned<D> for Point<D> {
@@ -46,6 +49,71 @@ impl<const D: usize> Positioned<D> for Point<D> {
     fn position(&self) -> &Vector<D> {
         &self.x
     }
+}
+
+/// The sums behind one point's corrected gradients: M = sum V (x_j - x_i) (x) grad W,
+/// and the uncorrected gradients of P and v.
+#[derive(Clone, Copy, Debug)]
+struct GradientSums<const D: usize> {
+    m: Matrix<D>,
+    p: Vector<D>,
+    v: Matrix<D>,
+}
+
+impl<const D: usize> Default for GradientSums<D> {
+    fn default() -> Self {
+        Self {
+            m: Matrix::zeros(),
+            p: Vector::zeros(),
+            v: Matrix::zeros(),
+        }
+    }
+}
+
+impl<const D: usize> GradientSums<D> {
+    /// One neighbour's terms: its offset `dx` (the same from both ends: (x_j - x_i)
+    /// (x) grad_i W_ij equals (x_i - x_j) (x) grad_j W_ji), `wv` = grad W times the
+    /// neighbour's volume, and the differences of P and v along it.
+    #[inline]
+    fn add(&mut self, dx: &Vector<D>, wv: &Vector<D>, dp: f64, dv: &Vector<D>) {
+        self.m += dx * wv.transpose();
+        self.p += wv * dp;
+        self.v += dv * wv.transpose();
+    }
+}
+
+/// Which ends of a pair (i < j) a pair chunk's visit updates
+/// ([`Neighbourhood::for_each_chunk_pair`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ends {
+    /// Both are in the chunk.
+    Both,
+    /// Only i: j is in a later chunk (which visits the pair for j) or a ghost.
+    Low,
+    /// Only j: i is in an earlier chunk.
+    High,
+}
+
+impl Ends {
+    /// Whether the visit updates i.
+    #[inline]
+    pub fn low(self) -> bool {
+        self != Ends::High
+    }
+
+    /// Whether the visit updates j.
+    #[inline]
+    pub fn high(self) -> bool {
+        self != Ends::Low
+    }
+}
+
+/// Particles per pair chunk for n real particles: large, so few pairs cross a chunk
+/// boundary (those are visited by both chunks), yet at least eight chunks where n
+/// allows, for the threads. A function of n alone, so the chunking (and every sum)
+/// is the same for any thread count.
+pub fn pair_chunk(n: usize) -> usize {
+    (n / 8).clamp(CHUNK, 16 * CHUNK)
 }
 
 /// Corrected gradients of one point (second order only).
@@ -103,10 +171,17 @@ pub struct Neighbourhood<const D: usize> {
     list_slack: f64,
     /// Per-point gradients (empty unless requested).
     pub gradients: Vec<Gradient<D>>,
-    /// Neighbour list of real particle i: list[list_start[i]..list_start[i + 1]].
+    /// Forward neighbour list of real particle i (only j > i, so each pair is listed
+    /// once; ghosts come after every real particle, so a wall pair is always listed):
+    /// list[list_start[i]..list_start[i + 1]].
     pub list_start: Vec<u32>,
-    /// Concatenated neighbour lists (point indices, ghosts included).
+    /// Concatenated forward neighbour lists (point indices, ghosts included).
     pub list: Vec<u32>,
+    /// Particles per pair chunk ([`pair_chunk`]).
+    pub pair_chunk: usize,
+    /// Per pair chunk, ascending: the particles of earlier chunks whose forward lists
+    /// may reach into it (its halo).
+    halo: Vec<Vec<u32>>,
     /// Per-point consistency tensor B_i (empty unless requested).
     pub normalisers: Vec<Matrix<D>>,
 }
@@ -169,6 +244,14 @@ fn derive<const D: usize>(
         2 => vol.sqrt(),
         _ => vol.cbrt(),
     } * eta;
+    let b = eos.hugoniot_slope();
+    let vertex = Vertex::of(&RiemannSide {
+        rho,
+        u: 0.0,
+        p: st.p,
+        a: st.c,
+        b,
+    });
     Ok(Point {
         x,
         v,
@@ -176,8 +259,9 @@ fn derive<const D: usize>(
         vol,
         p: st.p,
         c: st.c,
-        b: eos.hugoniot_slope(),
+        b,
         d,
+        vertex,
     })
 }
 
@@ -236,6 +320,7 @@ impl<const D: usize> Neighbourhood<D> {
                     c: 0.0,
                     b: 0.0,
                     d: 0.0,
+                    vertex: Vertex::default(),
                 },
             );
             self.points
@@ -370,32 +455,58 @@ impl<const D: usize> Neighbourhood<D> {
         Ok(false)
     }
 
-    /// Neighbour lists of the real particles from one cell scan, so the passes that
-    /// follow (moments, gradients, pairs) iterate plain lists. Chunks are joined in
-    /// order: the lists are the same for any thread count.
+    /// Forward neighbour lists of the real particles from one cell scan, so the passes
+    /// that follow (moments, gradients, pairs) iterate plain lists, each pair once, in
+    /// ascending order; and each pair chunk's halo. Chunks are joined in order: the lists are the same for
+    /// any thread count.
     fn build_lists(&mut self) {
         let n = self.n_real;
-        let parts: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(CHUNK))
+        // Per build chunk: list lengths, lists, and each particle's farthest real
+        // neighbour.
+        type Lists = (Vec<u32>, Vec<u32>, Vec<u32>);
+        let parts: Vec<Lists> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
                 let mut counts = Vec::with_capacity(CHUNK);
-                let mut list = Vec::with_capacity(CHUNK * 32);
+                let mut list = Vec::with_capacity(CHUNK * 16);
+                let mut far = Vec::with_capacity(CHUNK);
                 for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     let before = list.len();
-                    self.scan_neighbours(i, |j, _, _, _| list.push(j as u32));
+                    let mut farthest = i;
+                    self.scan_neighbours(i, |j, _, _, _| {
+                        if j > i {
+                            list.push(j as u32);
+                            if j < n {
+                                farthest = farthest.max(j);
+                            }
+                        }
+                    });
+                    // Ascending j: the pair order (and so every sum) then depends on the
+                    // set of neighbours alone, not on the cells that found them.
+                    list[before..].sort_unstable();
                     counts.push((list.len() - before) as u32);
+                    far.push(farthest as u32);
                 }
-                (counts, list)
+                (counts, list, far)
             })
             .collect();
         self.list_start.clear();
         self.list_start.reserve(n + 1);
         self.list_start.push(0);
         self.list.clear();
-        for (counts, list) in &parts {
-            for &k in counts {
+        self.pair_chunk = pair_chunk(n);
+        let size = self.pair_chunk;
+        self.halo.clear();
+        self.halo.resize(n.div_ceil(size), Vec::new());
+        let mut i = 0;
+        for (counts, list, far) in &parts {
+            for (&k, &f) in counts.iter().zip(far) {
                 let last = *self.list_start.last().expect("starts with 0");
                 self.list_start.push(last + k);
+                for halo in &mut self.halo[i / size + 1..=f as usize / size] {
+                    halo.push(i as u32);
+                }
+                i += 1;
             }
             self.list.extend_from_slice(list);
         }
@@ -426,10 +537,14 @@ impl<const D: usize> Neighbourhood<D> {
         self.plane_of(self.ghosts[j - self.n_real].side)
     }
 
-    /// Visit the neighbours of real particle i that lie within the pair support
-    /// alpha (d_i + d_j) / 2: `f(j, x_j - x_i, r, h_ij)`, in a fixed order.
+    /// Visit the forward neighbours j > i of real particle i that lie within the pair
+    /// support alpha (d_i + d_j) / 2: `f(j, x_j - x_i, r, h_ij)`, in a fixed order.
     #[inline]
-    pub fn for_each_neighbour(&self, i: usize, mut f: impl FnMut(usize, Vector<D>, f64, f64)) {
+    pub fn for_each_forward_neighbour(
+        &self,
+        i: usize,
+        mut f: impl FnMut(usize, Vector<D>, f64, f64),
+    ) {
         let pi = &self.points[i];
         let (s, e) = (self.list_start[i] as usize, self.list_start[i + 1] as usize);
         for &j in &self.list[s..e] {
@@ -445,25 +560,69 @@ impl<const D: usize> Neighbourhood<D> {
         }
     }
 
+    /// Visit every pair that touches the real particles first..end (one pair chunk,
+    /// starting at a multiple of [`Self::pair_chunk`]) once, as `f(i, j, x_j - x_i, r,
+    /// h_ij, ends)` with i < j: first the pairs from earlier chunks into this one
+    /// ([`Ends::High`]: the chunk of i visits them too, for i), then the forward pairs
+    /// of each particle of the chunk. The order is fixed by the lists and the chunking
+    /// alone, so sums built from it do not depend on the thread count.
+    #[inline]
+    pub fn for_each_chunk_pair(
+        &self,
+        first: usize,
+        end: usize,
+        mut f: impl FnMut(usize, usize, Vector<D>, f64, f64, Ends),
+    ) {
+        for &i in &self.halo[first / self.pair_chunk] {
+            let i = i as usize;
+            self.for_each_forward_neighbour(i, |j, dx, r, h| {
+                if j >= first && j < end {
+                    f(i, j, dx, r, h, Ends::High);
+                }
+            });
+        }
+        for i in first..end {
+            self.for_each_forward_neighbour(i, |j, dx, r, h| {
+                let ends = if j < end { Ends::Both } else { Ends::Low };
+                f(i, j, dx, r, h, ends);
+            });
+        }
+    }
+
+    /// `f(first, out_chunk)` over the pair chunks of `out` (one entry per real
+    /// particle) in parallel; the results in chunk order.
+    pub fn in_pair_chunks<T: Send, S: Send>(
+        &self,
+        out: &mut [T],
+        f: impl Fn(usize, &mut [T]) -> S + Sync,
+    ) -> Vec<S> {
+        let size = self.pair_chunk.max(1);
+        out.par_chunks_mut(size)
+            .enumerate()
+            .map(|(c, chunk)| f(c * size, chunk))
+            .collect()
+    }
+
     /// The cell-list scan behind the neighbour lists.
     #[inline]
     fn scan_neighbours(&self, i: usize, mut f: impl FnMut(usize, Vector<D>, f64, f64)) {
         let pi = &self.points[i];
         let reach2 = self.reach * self.reach;
         let widen = (1.0 + SKIN) * (1.0 + SKIN);
-        self.grid.for_each_candidate(i, &self.points, |j, dx| {
-            let r2 = dx.norm_squared();
-            // Cheap reject on the largest reach before touching point j's record.
-            if r2 >= reach2 {
-                return;
-            }
-            let pj = &self.points[j];
-            let h = 0.5 * (pi.d + pj.d);
-            let support = WendlandC2::<D>::support(h);
-            if r2 < support * support * widen && r2 > 0.0 {
-                f(j, dx, r2.sqrt(), h);
-            }
-        });
+        self.grid
+            .for_each_candidate(i, &self.points, self.reach, |j, dx| {
+                let r2 = dx.norm_squared();
+                // Cheap reject on the largest reach before touching point j's record.
+                if r2 >= reach2 {
+                    return;
+                }
+                let pj = &self.points[j];
+                let h = 0.5 * (pi.d + pj.d);
+                let support = WendlandC2::<D>::support(h);
+                if r2 < support * support * widen && r2 > 0.0 {
+                    f(j, dx, r2.sqrt(), h);
+                }
+            });
     }
 
     /// Corrected gradients of pressure and velocity (method.md, "Second order"):
@@ -475,14 +634,9 @@ impl<const D: usize> Neighbourhood<D> {
         let mut grads = std::mem::take(&mut self.gradients);
         grads.clear();
         grads.resize(self.points.len(), Gradient::default());
-        grads[..n]
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                for (k, g) in chunk.iter_mut().enumerate() {
-                    *g = self.gradient_of(c * CHUNK + k);
-                }
-            });
+        self.in_pair_chunks(&mut grads[..n], |first, chunk| {
+            self.chunk_gradients(first, chunk)
+        });
         for (k, ghost) in self.ghosts.iter().enumerate() {
             let plane = self.ghost_plane(n + k);
             let src = grads[ghost.source as usize];
@@ -501,20 +655,23 @@ impl<const D: usize> Neighbourhood<D> {
         let mut normalisers = std::mem::take(&mut self.normalisers);
         normalisers.clear();
         normalisers.resize(self.points.len(), Matrix::zeros());
-        normalisers[..n]
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                for (k, out) in chunk.iter_mut().enumerate() {
-                    let i = c * CHUNK + k;
-                    let mut acc = Normaliser::<D>::default();
-                    self.for_each_neighbour(i, |j, dx, r, h| {
-                        let w = -WendlandC2::<D>::dw_dr(r, h) * r * self.points[j].vol;
-                        acc.add(&(dx / r), w);
-                    });
-                    *out = acc.finish();
+        self.in_pair_chunks(&mut normalisers[..n], |first, out| {
+            let mut acc = vec![Normaliser::<D>::default(); out.len()];
+            self.for_each_chunk_pair(first, first + out.len(), |i, j, dx, r, h, ends| {
+                // n (x) n is the same from both ends; each end weighs the other's volume.
+                let n = dx / r;
+                let w = -WendlandC2::<D>::dw_dr(r, h) * r;
+                if ends.low() {
+                    acc[i - first].add(&n, w * self.points[j].vol);
+                }
+                if ends.high() {
+                    acc[j - first].add(&n, w * self.points[i].vol);
                 }
             });
+            for (o, a) in out.iter_mut().zip(&acc) {
+                *o = a.finish();
+            }
+        });
         for (k, ghost) in self.ghosts.iter().enumerate() {
             let plane = self.ghost_plane(n + k);
             normalisers[n + k] = plane.mirror_tensor(&normalisers[ghost.source as usize]);
@@ -522,26 +679,30 @@ impl<const D: usize> Neighbourhood<D> {
         self.normalisers = normalisers;
     }
 
-    fn gradient_of(&self, i: usize) -> Gradient<D> {
-        let pi = &self.points[i];
-        let mut m = Matrix::<D>::zeros();
-        let mut gp = Vector::<D>::zeros();
-        let mut gv = Matrix::<D>::zeros();
-        self.for_each_neighbour(i, |j, dx, r, h| {
-            let pj = &self.points[j];
+    /// The corrected gradients of the particles first..first + out.len(), from one
+    /// visit of each pair: grad_j W_ji = -grad_i W_ij and x_i - x_j = -dx, so both ends'
+    /// terms come from one kernel evaluation.
+    fn chunk_gradients(&self, first: usize, out: &mut [Gradient<D>]) {
+        let mut acc = vec![GradientSums::<D>::default(); out.len()];
+        self.for_each_chunk_pair(first, first + out.len(), |i, j, dx, r, h, ends| {
+            let (pi, pj) = (&self.points[i], &self.points[j]);
             // grad_i W_ij = W' (x_i - x_j) / r.
             let grad_w = -dx * (WendlandC2::<D>::dw_dr(r, h) / r);
-            let wv = grad_w * pj.vol;
-            m += dx * wv.transpose();
-            gp += wv * (pj.p - pi.p);
-            gv += (pj.v - pi.v) * wv.transpose();
+            if ends.low() {
+                acc[i - first].add(&dx, &(grad_w * pj.vol), pj.p - pi.p, &(pj.v - pi.v));
+            }
+            if ends.high() {
+                acc[j - first].add(&dx, &(grad_w * pi.vol), pj.p - pi.p, &(pj.v - pi.v));
+            }
         });
-        match m.try_inverse() {
-            Some(minv) if minv.iter().all(|c| c.is_finite()) => Gradient {
-                p: minv.transpose() * gp,
-                v: gv * minv,
-            },
-            _ => Gradient::default(),
+        for (o, a) in out.iter_mut().zip(&acc) {
+            *o = match a.m.try_inverse() {
+                Some(minv) if minv.iter().all(|c| c.is_finite()) => Gradient {
+                    p: minv.transpose() * a.p,
+                    v: a.v * minv,
+                },
+                _ => Gradient::default(),
+            };
         }
     }
 
@@ -552,6 +713,7 @@ impl<const D: usize> Neighbourhood<D> {
             + self.gradients.capacity() * std::mem::size_of::<Gradient<D>>()
             + self.grid.bytes()
             + 4 * (self.list.capacity() + self.list_start.capacity())
+            + 4 * self.halo.iter().map(Vec::capacity).sum::<usize>()
             + self.normalisers.capacity() * std::mem::size_of::<Matrix<D>>()
     }
 }
@@ -607,7 +769,7 @@ mod tests {
             .map(|i| {
                 let mut v = vec![];
                 // Ghosts are identified by source and side, real points by index.
-                h.for_each_neighbour(i, |j, _, r, _| {
+                h.for_each_forward_neighbour(i, |j, _, r, _| {
                     let id = if j < h.n_real {
                         j as u32
                     } else {
@@ -639,6 +801,90 @@ mod tests {
         assert!(!kept.refresh(&p2, &materials, &domain, 0.5).unwrap());
         fresh.build(&p2, &materials, &domain, 0.5).unwrap();
         assert_eq!(neighbour_sets(&kept), neighbour_sets(&fresh));
+    }
+
+    /// The pair chunks, halos included, update each end of every pair within support
+    /// exactly once: on a scene of three pair chunks with a moving wall, against the
+    /// pairs a brute-force search finds.
+    #[test]
+    fn pair_chunks_update_each_end_of_each_pair_once() {
+        let materials = Materials(vec![Material::water()]);
+        let lattice = Lattice::<3> {
+            spacing: 1.0,
+            lo: Vector::zeros(),
+            counts: [56, 15, 15],
+        };
+        let mut parts = lattice
+            .fill(&materials, |x| Initial {
+                material: 0,
+                rho: 1000.0 + 20.0 * (x[0] * 0.3).sin() + 10.0 * (x[1] * 0.9).cos(),
+                p: 0.0,
+                v: Vector::zeros(),
+            })
+            .unwrap();
+        for i in 0..parts.len() {
+            let x = parts.x[i];
+            parts.x[i] += Vector::<3>::new(0.1 * (x[1] * 1.7).sin(), 0.1 * (x[0] * 0.7).cos(), 0.0);
+        }
+        let per = Axis::Periodic {
+            lo: 0.0,
+            length: 15.0,
+        };
+        let domain = Domain {
+            axes: [
+                Axis::Walls {
+                    lo: Some(Wall::fixed(-0.5)),
+                    hi: Some(Wall::fixed(56.0)),
+                },
+                per,
+                per,
+            ],
+        };
+        let mut h = Neighbourhood::<3>::default();
+        h.build(&parts, &materials, &domain, 0.0).unwrap();
+        let n = h.n_real;
+        assert!(
+            n.div_ceil(h.pair_chunk) >= 3,
+            "{n} particles, chunk {}",
+            h.pair_chunk
+        );
+        // Ends updated per (i, j): [low, high].
+        let mut seen = std::collections::BTreeMap::<(usize, usize), [u32; 2]>::new();
+        let mut out = vec![0u8; n];
+        let visits: Vec<Vec<(usize, usize, Ends)>> = h.in_pair_chunks(&mut out, |first, o| {
+            let mut v = vec![];
+            h.for_each_chunk_pair(first, first + o.len(), |i, j, _, _, _, ends| {
+                assert!(i < j);
+                if ends.low() {
+                    assert!((first..first + o.len()).contains(&i));
+                }
+                if ends.high() {
+                    assert!((first..first + o.len()).contains(&j));
+                }
+                v.push((i, j, ends));
+            });
+            v
+        });
+        for (i, j, ends) in visits.into_iter().flatten() {
+            let e = seen.entry((i, j)).or_default();
+            e[0] += ends.low() as u32;
+            e[1] += ends.high() as u32;
+        }
+        let mut brute = 0;
+        for i in 0..n {
+            for j in i + 1..h.points.len() {
+                let (pi, pj) = (&h.points[i], &h.points[j]);
+                let r = h.grid.displacement(&pi.x, &pj.x).norm();
+                if r < WendlandC2::<3>::support(0.5 * (pi.d + pj.d)) {
+                    brute += 1;
+                    let ends = seen.get(&(i, j)).copied().unwrap_or_default();
+                    let want = if j < n { [1, 1] } else { [1, 0] };
+                    assert_eq!(ends, want, "pair ({i}, {j})");
+                }
+            }
+        }
+        assert_eq!(seen.len(), brute, "visited pairs outside the support");
+        assert!(seen.keys().any(|&(_, j)| j >= n), "no wall pairs");
     }
 
     /// The corrected gradient is exact for linear fields on a jittered lattice, for P and

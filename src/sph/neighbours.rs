@@ -1,6 +1,8 @@
-//! Neighbour search by cell lists. Cells are at least one support radius wide, so all
-//! neighbours of a point lie in its 3^D block of cells; periodic axes wrap, with the
-//! minimum-image displacement. Points are bucketed by a stable counting sort, so the
+//! Neighbour search by cell lists. Cells are at least half a reach wide, so all
+//! neighbours of a point lie in its 5^D block of cells, of which only those whose box
+//! comes within the reach of the point are scanned: in 3D at most 15.6 reach^3 of
+//! space, less after that cut, against 27 reach^3 for the 3^D block of reach-wide
+//! cells. Periodic axes wrap, with the minimum-image displacement. Points are bucketed by a stable counting sort, so the
 //! order in which a point meets its candidates is fixed by the input order alone.
 
 use super::Vector;
@@ -19,6 +21,9 @@ impl<const D: usize> Positioned<D> for Vector<D> {
     }
 }
 
+/// Cells per reach along each axis: the stencil spans -SUB..=SUB cells.
+const SUB: usize = 2;
+
 /// Cell lists over a set of points.
 #[derive(Clone, Debug)]
 pub struct CellGrid<const D: usize> {
@@ -26,6 +31,9 @@ pub struct CellGrid<const D: usize> {
     width: [f64; D],
     n: [usize; D],
     period: [Option<f64>; D],
+    /// Per axis, the period and half of it (0 and infinity on an axis that does not
+    /// wrap), for a minimum image without branches.
+    wrap: [(f64, f64); D],
     /// start[c]..start[c+1] index `order` for the points of cell c.
     start: Vec<u32>,
     order: Vec<u32>,
@@ -41,6 +49,7 @@ impl<const D: usize> Default for CellGrid<D> {
             width: [1.0; D],
             n: [1; D],
             period: [None; D],
+            wrap: [(0.0, f64::INFINITY); D],
             start: Vec::new(),
             order: Vec::new(),
             sorted_x: Vec::new(),
@@ -50,8 +59,8 @@ impl<const D: usize> Default for CellGrid<D> {
 }
 
 impl<const D: usize> CellGrid<D> {
-    /// Bucket `points` into cells no narrower than `reach` (m), the largest distance a
-    /// caller asks about. Periodic axes must be at least two kernel supports long
+    /// Bucket `points` into cells no narrower than `reach` / 2 (m), `reach` being the
+    /// largest distance a caller asks about. Periodic axes must be at least two kernel supports long
     /// (`support`, m), so each interacting pair meets through one image only.
     pub fn build<P: Positioned<D>>(
         &mut self,
@@ -74,11 +83,12 @@ impl<const D: usize> CellGrid<D> {
                             2.0 * support
                         ));
                     }
-                    let n = ((length / reach).floor() as usize).max(1);
+                    let n = ((SUB as f64 * length / reach).floor() as usize).max(1);
                     self.origin[k] = lo;
                     self.width[k] = length / n as f64;
                     self.n[k] = n;
                     self.period[k] = Some(length);
+                    self.wrap[k] = (length, 0.5 * length);
                 }
                 Axis::Open | Axis::Walls { .. } => {
                     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -89,11 +99,13 @@ impl<const D: usize> CellGrid<D> {
                     if points.is_empty() {
                         (lo, hi) = (0.0, 0.0);
                     }
-                    let n = (((hi - lo) / reach).floor() as usize + 1).min(1 << 24);
+                    let width = reach / SUB as f64;
+                    let n = (((hi - lo) / width).floor() as usize + 1).min(1 << 24);
                     self.origin[k] = lo;
-                    self.width[k] = reach;
+                    self.width[k] = width;
                     self.n[k] = n;
                     self.period[k] = None;
+                    self.wrap[k] = (0.0, f64::INFINITY);
                 }
             }
         }
@@ -155,37 +167,51 @@ impl<const D: usize> CellGrid<D> {
         for k in 0..D {
             // Positions stay within a fraction of a period of [lo, lo + L) (they are
             // wrapped after every step), so one conditional shift is the minimum image.
-            if let Some(length) = self.period[k] {
-                let half = 0.5 * length;
-                if dx[k] > half {
-                    dx[k] -= length;
-                } else if dx[k] < -half {
-                    dx[k] += length;
-                }
-            }
+            // Selects, not branches: this runs for every candidate pair.
+            let (length, half) = self.wrap[k];
+            let down = if dx[k] > half { length } else { 0.0 };
+            let up = if dx[k] < -half { length } else { 0.0 };
+            dx[k] = dx[k] - down + up;
         }
         dx
     }
 
-    /// Call `f(j, x_j - x_i)` for every point j != i in the 3^D cell block of point i,
-    /// in a fixed order. The caller filters by distance.
+    /// Call `f(j, x_j - x_i)` for every point j != i in the cells of point i's 5^D
+    /// block whose box comes within `reach` (m, at most the build's) of point i, in a
+    /// fixed order. The caller filters by distance.
+    ///
+    /// Cells are numbered with the last axis fastest, so the cells of one row along it
+    /// hold consecutive points: each row of the block is scanned as one or two (where
+    /// it wraps) contiguous runs, cut to the cells the reach allows.
     #[inline]
     pub fn for_each_candidate<P: Positioned<D>>(
         &self,
         i: usize,
         points: &[P],
+        reach: f64,
         mut f: impl FnMut(usize, Vector<D>),
     ) {
+        const SPAN: usize = 2 * SUB + 1;
         let xi = points[i].position();
-        // The cells each axis contributes: up to three, deduplicated where a periodic
-        // axis has fewer than three cells.
-        let mut axis_cells = [[0usize; 3]; D];
+        // Per axis: the cells of the block, with the squared gap between point i and
+        // each; up to five, deduplicated (and not pruned) where a periodic axis has
+        // fewer than five cells.
+        let mut axis_cells = [[0usize; SPAN]; D];
+        let mut axis_gap2 = [[0.0f64; SPAN]; D];
         let mut axis_len = [0usize; D];
         for k in 0..D {
+            let w = self.width[k];
             let c = self.axis_cell(k, xi[k]) as i64;
+            // Offset of point i from the low face of its cell (any value for a point
+            // clamped into an end cell: the gaps below stay exact).
+            let f = match self.period[k] {
+                Some(_) => xi[k] - self.origin[k] - ((xi[k] - self.origin[k]) / w).floor() * w,
+                None => xi[k] - self.origin[k] - c as f64 * w,
+            };
             let n = self.n[k] as i64;
+            let prune = self.period[k].is_none() || self.n[k] >= SPAN;
             let mut len = 0;
-            for off in -1..=1 {
+            for off in -(SUB as i64)..=SUB as i64 {
                 let mut cc = c + off;
                 if self.period[k].is_some() {
                     cc = cc.rem_euclid(n);
@@ -193,30 +219,66 @@ impl<const D: usize> CellGrid<D> {
                     continue;
                 }
                 let cc = cc as usize;
-                if !axis_cells[k][..len].contains(&cc) {
-                    axis_cells[k][len] = cc;
-                    len += 1;
+                if axis_cells[k][..len].contains(&cc) {
+                    continue;
                 }
+                let gap = match off {
+                    0 => 0.0,
+                    o if o > 0 => o as f64 * w - f,
+                    o => f + (-o - 1) as f64 * w,
+                };
+                axis_cells[k][len] = cc;
+                axis_gap2[k][len] = if prune { gap.max(0.0).powi(2) } else { 0.0 };
+                len += 1;
             }
             axis_len[k] = len;
         }
-        let mut idx = [0usize; D];
-        loop {
-            let mut c = 0;
-            for k in 0..D {
-                c = c * self.n[k] + axis_cells[k][idx[k]];
-            }
-            let (s, e) = (self.start[c] as usize, self.start[c + 1] as usize);
+        let reach2 = reach * reach;
+        let last = D - 1;
+        let (row_cells, row_gap2) = (&axis_cells[last][..axis_len[last]], &axis_gap2[last]);
+        let n_last = self.n[last];
+        let mut scan = |c_lo: usize, c_hi: usize| {
+            let (s, e) = (self.start[c_lo] as usize, self.start[c_hi + 1] as usize);
             for (&j, xj) in self.order[s..e].iter().zip(&self.sorted_x[s..e]) {
                 let j = j as usize;
                 if j != i {
                     f(j, self.displacement(xi, xj));
                 }
             }
-            // Odometer over the per-axis cell lists.
+        };
+        // Odometer over the rows (every axis but the last).
+        let mut idx = [0usize; D];
+        loop {
+            let mut row = 0;
+            let mut gap2 = 0.0;
+            for k in 0..last {
+                row = row * self.n[k] + axis_cells[k][idx[k]];
+                gap2 += axis_gap2[k][idx[k]];
+            }
+            if gap2 < reach2 {
+                // The row's cells within reach, as runs of consecutive cell numbers.
+                let base = row * n_last;
+                let mut run: Option<(usize, usize)> = None;
+                for (m, &cc) in row_cells.iter().enumerate() {
+                    if gap2 + row_gap2[m] >= reach2 {
+                        continue;
+                    }
+                    run = match run {
+                        Some((lo, hi)) if cc == hi + 1 => Some((lo, cc)),
+                        Some((lo, hi)) => {
+                            scan(base + lo, base + hi);
+                            Some((cc, cc))
+                        }
+                        None => Some((cc, cc)),
+                    };
+                }
+                if let Some((lo, hi)) = run {
+                    scan(base + lo, base + hi);
+                }
+            }
             let mut k = 0;
             loop {
-                if k == D {
+                if k >= last {
                     return;
                 }
                 idx[k] += 1;
@@ -260,7 +322,7 @@ mod tests {
         grid.build(&pts, support, support, &domain).unwrap();
         for i in 0..pts.len() {
             let mut found = vec![];
-            grid.for_each_candidate(i, &pts, |j, dx| {
+            grid.for_each_candidate(i, &pts, support, |j, dx| {
                 if dx.norm() < support {
                     found.push((j, dx));
                 }

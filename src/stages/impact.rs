@@ -392,7 +392,9 @@ impl Stage for ImpactStage {
     fn version(&self) -> u32 {
         // 2: in 1D a step that lets two particles pass through each other ends the
         //    run (a breakdown), where it used to go on.
-        2
+        // 3: every pair is visited once, from sorted forward lists in pair chunks, so
+        //    the rates sum in another order (the same physics, other last bits).
+        3
     }
     fn params(&self) -> serde_yaml::Value {
         serde_yaml::to_value(&self.params).expect("parameters serialise")

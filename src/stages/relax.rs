@@ -162,7 +162,9 @@ impl Stage for RelaxStage {
         "relax"
     }
     fn version(&self) -> u32 {
-        1
+        // 2: the solver's rates sum in another order (pairs visited once, from sorted
+        //    forward lists): other last bits.
+        2
     }
     fn params(&self) -> serde_yaml::Value {
         serde_yaml::to_value(&self.params).expect("parameters serialise")

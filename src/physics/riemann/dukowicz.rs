@@ -36,12 +36,47 @@ fn dukowicz(l: &RiemannSide, r: &RiemannSide) -> Contact {
     if l.b <= 0.0 || r.b <= 0.0 {
         return acoustic(l, r);
     }
+    two_shock(l, r, &Vertex::of(l), &Vertex::of(r))
+}
+
+/// Where one side's completed square has its vertex, relative to the side's state:
+/// A / (2 B) in velocity and rho A^2 / (4 B) in pressure. They depend on the particle
+/// alone, so a pair loop computes them once per particle rather than once per pair
+/// (four divisions a pair saved, same bits).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Vertex {
+    /// A / (2 B), m/s.
+    pub du: f64,
+    /// rho A^2 / (4 B), Pa.
+    pub dp: f64,
+}
+
+impl Vertex {
+    /// The vertex offsets of a side with B > 0 (zero otherwise: the acoustic solver
+    /// takes such pairs).
+    #[inline]
+    pub fn of(s: &RiemannSide) -> Self {
+        if s.b > 0.0 {
+            Self {
+                du: s.a / (2.0 * s.b),
+                dp: s.rho * s.a * s.a / (4.0 * s.b),
+            }
+        } else {
+            Self::default()
+        }
+    }
+}
+
+/// The two-shock solution of two sides with B > 0, given their vertices
+/// ([`Vertex::of`]); the same bits as [`Dukowicz`]'s `solve`.
+#[inline]
+pub fn two_shock(l: &RiemannSide, r: &RiemannSide, v_l: &Vertex, v_r: &Vertex) -> Contact {
     let b_l = l.rho * l.b;
     let b_r = r.rho * r.b;
-    let us_l = l.u + l.a / (2.0 * l.b);
-    let us_r = r.u - r.a / (2.0 * r.b);
-    let ps_l = l.p - l.rho * l.a * l.a / (4.0 * l.b);
-    let ps_r = r.p - r.rho * r.a * r.a / (4.0 * r.b);
+    let us_l = l.u + v_l.du;
+    let us_r = r.u - v_r.du;
+    let ps_l = l.p - v_l.dp;
+    let ps_r = r.p - v_r.dp;
 
     // Work in t = u - mid so that the quadratic's coefficients stay small.
     let mid = 0.5 * (us_l + us_r);

@@ -7,7 +7,7 @@ mod acoustic;
 mod dukowicz;
 
 pub use acoustic::Acoustic;
-pub use dukowicz::Dukowicz;
+pub use dukowicz::{Dukowicz, Vertex, two_shock};
 
 /// One side of a pair Riemann problem.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -41,7 +41,7 @@
 use super::reconstruct::Limiter;
 use super::{PairSums, Rate, RateSummary, Scheme, in_chunks};
 use crate::physics::kernel::WendlandC2;
-use crate::physics::riemann::{Contact, Dukowicz, PairSolver, RiemannSide};
+use crate::physics::riemann::{Contact, Dukowicz, PairSolver, RiemannSide, two_shock};
 use crate::sph::Vector;
 use crate::sph::consistency::pair_factor;
 use crate::sph::neighbourhood::{Neighbourhood, Point};
@@ -129,8 +129,10 @@ impl ContactSph {
         Self { config }
     }
 
-    /// The Riemann problem of the pair (a, b), a < b, along n from a to b.
+    /// The Riemann problem of the pair (a, b), a < b, along n from a to b, with normal
+    /// velocities `u_a`, `u_b`.
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     fn solve<const D: usize>(
         &self,
         hood: &Neighbourhood<D>,
@@ -138,11 +140,13 @@ impl ContactSph {
         b: usize,
         n: &Vector<D>,
         r: f64,
+        u_a: f64,
+        u_b: f64,
     ) -> Contact {
         let pa: &Point<D> = &hood.points[a];
         let pb: &Point<D> = &hood.points[b];
-        let mut u_l = pa.v.dot(n);
-        let mut u_r = pb.v.dot(n);
+        let mut u_l = u_a;
+        let mut u_r = u_b;
         let mut p_l = pa.p;
         let mut p_r = pb.p;
         let second = self.config.order == Order::Second
@@ -162,22 +166,25 @@ impl ContactSph {
             u_l = ul0 + lim.limit(sa_u, slope_u) * frac_a;
             u_r = ur0 - lim.limit(sb_u, slope_u) * frac_b;
         }
-        Dukowicz.solve(
-            &RiemannSide {
-                rho: pa.rho,
-                u: u_l,
-                p: p_l,
-                a: pa.c,
-                b: pa.b,
-            },
-            &RiemannSide {
-                rho: pb.rho,
-                u: u_r,
-                p: p_r,
-                a: pb.c,
-                b: pb.b,
-            },
-        )
+        let left = RiemannSide {
+            rho: pa.rho,
+            u: u_l,
+            p: p_l,
+            a: pa.c,
+            b: pa.b,
+        };
+        let right = RiemannSide {
+            rho: pb.rho,
+            u: u_r,
+            p: p_r,
+            a: pb.c,
+            b: pb.b,
+        };
+        if pa.b > 0.0 && pb.b > 0.0 {
+            two_shock(&left, &right, &pa.vertex, &pb.vertex)
+        } else {
+            Dukowicz.solve(&left, &right)
+        }
     }
 }
 
@@ -198,29 +205,56 @@ impl<const D: usize> Scheme<D> for ContactSph {
     }
 
     fn rates(&self, hood: &Neighbourhood<D>, m: &[f64], out: &mut [Rate<D>]) -> RateSummary<D> {
-        in_chunks(out, |first, chunk| self.chunk_rates(hood, m, first, chunk))
+        in_chunks(hood, out, |first, chunk| {
+            self.chunk_rates(hood, m, first, chunk)
+        })
+    }
+}
+
+/// One end's view of a pair: the normal velocities along n (from this end to the
+/// other) of this end and of the other, and the contact solution along n.
+#[derive(Clone, Copy, Debug)]
+struct End {
+    u_me: f64,
+    u_other: f64,
+    u_star: f64,
+    p_star: f64,
+}
+
+impl End {
+    /// The same pair seen from the other end (n reversed): exact negations.
+    #[inline]
+    fn flipped(self) -> Self {
+        Self {
+            u_me: -self.u_other,
+            u_other: -self.u_me,
+            u_star: -self.u_star,
+            p_star: self.p_star,
+        }
     }
 }
 
 impl<const D: usize> PairSums<D> {
-    /// Add the pair term of `me` with `other`, n from me to other, u* along n, and
-    /// w = W' k V_other.
+    /// Add the pair term of `me` (end `e`, n from me to the other end), with
+    /// w = W' k V_other and the pair's closing time `closing_dt`.
     #[inline]
     #[allow(clippy::too_many_arguments)]
     fn add(
         &mut self,
         me: &Point<D>,
-        other: &Point<D>,
         n: &Vector<D>,
-        r: f64,
-        u_star: f64,
-        p_star: f64,
+        e: End,
         w: f64,
+        closing_dt: f64,
         centred: bool,
         split: EnergySplit,
     ) {
-        let u_me = me.v.dot(n);
-        let u_other = other.v.dot(n);
+        let End {
+            u_me,
+            u_other,
+            u_star,
+            p_star,
+        } = e;
         self.drho += if centred {
             0.5 * (u_me - u_other) * w
         } else {
@@ -231,15 +265,17 @@ impl<const D: usize> PairSums<D> {
             EnergySplit::Star => p_star * u_star * w,
             EnergySplit::Centred => p_star * 0.5 * (u_me + u_other) * w,
         };
-        self.limit(me.c + me.b * (u_star - u_me).abs(), u_me - u_other, r);
+        self.signal = self.signal.max(me.c + me.b * (u_star - u_me).abs());
+        self.closing_dt = self.closing_dt.min(closing_dt);
     }
 }
 
 impl ContactSph {
-    /// Rates of particles first..first + out.len(). A pair with both ends in this chunk
-    /// is solved once and read from both ends; a pair reaching outside is solved here
-    /// and again by the other chunk, in the same canonical orientation, so both ends
-    /// see the same bits. Which pairs are shared depends on the fixed chunking only.
+    /// Rates of particles first..first + out.len() (one pair chunk). A pair with both
+    /// ends in this chunk is solved once and read from both ends; a pair reaching into
+    /// another chunk is solved here and again by that chunk, in the same canonical
+    /// orientation (lower index on the left), so both ends see the same bits. Which
+    /// pairs are shared depends on the particle count's fixed chunking only.
     fn chunk_rates<const D: usize>(
         &self,
         hood: &Neighbourhood<D>,
@@ -254,39 +290,38 @@ impl ContactSph {
         let split = self.config.energy;
         let mut acc = vec![PairSums::<D>::default(); out.len()];
         let mut summary = RateSummary::default();
-        for i in first..end {
-            let pi = &hood.points[i];
-            hood.for_each_neighbour(i, |j, dx, r, h| {
-                let shared = j >= first && j < end;
-                if shared && j < i {
-                    return;
-                }
-                let n = dx / r;
-                let (u_star, p_star) = if i < j {
-                    let c = self.solve(hood, i, j, &n, r);
-                    (c.u_star, c.p_star)
-                } else {
-                    let c = self.solve(hood, j, i, &(-n), r);
-                    (-c.u_star, c.p_star)
-                };
-                let pj = &hood.points[j];
-                let mut w = WendlandC2::<D>::dw_dr(r, h);
-                if normalise {
-                    w *= pair_factor(&hood.normalisers[i], &hood.normalisers[j], &n);
-                }
-                acc[i - first].add(pi, pj, &n, r, u_star, p_star, w * pj.vol, centred, split);
-                if shared {
-                    let w = w * pi.vol;
-                    acc[j - first].add(pj, pi, &(-n), r, -u_star, p_star, w, centred, split);
-                }
+        hood.for_each_chunk_pair(first, end, |i, j, dx, r, h, ends| {
+            let n = dx / r;
+            let (pi, pj) = (&hood.points[i], &hood.points[j]);
+            let (u_i, u_j) = (pi.v.dot(&n), pj.v.dot(&n));
+            let Contact { u_star, p_star } = self.solve(hood, i, j, &n, r, u_i, u_j);
+            let mut w = WendlandC2::<D>::dw_dr(r, h);
+            if normalise {
+                w *= pair_factor(&hood.normalisers[i], &hood.normalisers[j], &n);
+            }
+            let closing_dt = PairSums::<D>::closing_time(u_i - u_j, r);
+            let end_i = End {
+                u_me: u_i,
+                u_other: u_j,
+                u_star,
+                p_star,
+            };
+            if ends.low() {
+                let wv = w * pj.vol;
+                acc[i - first].add(pi, &n, end_i, wv, closing_dt, centred, split);
                 if j >= n_real {
                     let side = hood.ghosts[j - n_real].side as usize;
                     let k = 2.0 * m[i] / pi.rho * w * pj.vol;
                     summary.walls.force[side] += n * (k * p_star);
                     summary.walls.power[side] += k * p_star * u_star;
                 }
-            });
-        }
+            }
+            if ends.high() {
+                let wv = w * pi.vol;
+                let end_j = end_i.flipped();
+                acc[j - first].add(pj, &(-n), end_j, wv, closing_dt, centred, split);
+            }
+        });
         for (k, (rate, a)) in out.iter_mut().zip(&acc).enumerate() {
             let i = first + k;
             let pi = &hood.points[i];

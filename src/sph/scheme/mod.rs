@@ -11,10 +11,9 @@ pub use contact::{ContactConfig, ContactSph, DensityRate, EnergySplit, Order};
 pub use monaghan::{MonaghanConfig, MonaghanForm, MonaghanSph};
 pub use reconstruct::Limiter;
 
+use super::Vector;
 use super::neighbourhood::{Neighbourhood, Point};
 use super::timestep::TimeScales;
-use super::{CHUNK, Vector};
-use rayon::prelude::*;
 
 /// The rates of one particle.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -100,20 +99,16 @@ pub fn combine<const D: usize>(partials: &[RateSummary<D>]) -> RateSummary<D> {
     total
 }
 
-/// Rates of every particle, chunk by chunk in parallel: `chunk(first, out)` fills the
-/// rates of particles first..first + out.len() and returns its summary. The chunking is
-/// fixed and the summaries combine in chunk order, so the result does not depend on the
-/// thread count.
+/// Rates of every particle, pair chunk by pair chunk in parallel: `chunk(first, out)`
+/// fills the rates of particles first..first + out.len() and returns its summary. The
+/// chunking depends on the particle count alone and the summaries combine in chunk
+/// order, so the result does not depend on the thread count.
 fn in_chunks<const D: usize>(
+    hood: &Neighbourhood<D>,
     out: &mut [Rate<D>],
     chunk: impl Fn(usize, &mut [Rate<D>]) -> RateSummary<D> + Sync,
 ) -> RateSummary<D> {
-    let partials: Vec<RateSummary<D>> = out
-        .par_chunks_mut(CHUNK)
-        .enumerate()
-        .map(|(c, rates)| chunk(c * CHUNK, rates))
-        .collect();
-    combine(&partials)
+    combine(&hood.in_pair_chunks(out, chunk))
 }
 
 /// What every scheme sums over one particle's pairs: the rate terms (before the
@@ -146,8 +141,17 @@ impl<const D: usize> PairSums<D> {
     #[inline]
     fn limit(&mut self, signal: f64, closing: f64, r: f64) {
         self.signal = self.signal.max(signal);
+        self.closing_dt = self.closing_dt.min(Self::closing_time(closing, r));
+    }
+
+    /// The time a pair approaching at `closing` (m/s) needs to close its distance r;
+    /// infinite when it does not approach.
+    #[inline]
+    fn closing_time(closing: f64, r: f64) -> f64 {
         if closing > 0.0 {
-            self.closing_dt = self.closing_dt.min(r / closing);
+            r / closing
+        } else {
+            f64::INFINITY
         }
     }
 

@@ -154,7 +154,9 @@ impl<const D: usize> Scheme<D> for MonaghanSph {
     }
 
     fn rates(&self, hood: &Neighbourhood<D>, m: &[f64], out: &mut [Rate<D>]) -> RateSummary<D> {
-        in_chunks(out, |first, chunk| self.chunk_rates(hood, m, first, chunk))
+        in_chunks(hood, out, |first, chunk| {
+            self.chunk_rates(hood, m, first, chunk)
+        })
     }
 }
 
@@ -249,10 +251,11 @@ impl MonaghanSph {
         }
     }
 
-    /// Rates of particles first..first + out.len(). A pair with both ends in this chunk
-    /// is evaluated once and read from both ends; a pair reaching outside is evaluated
-    /// here and again by the other chunk, from symmetric scalars, so both ends see the
-    /// same bits. Sums run in the fixed neighbour-list order.
+    /// Rates of particles first..first + out.len() (one pair chunk). A pair with both
+    /// ends in this chunk is evaluated once and read from both ends; a pair reaching
+    /// into another chunk is evaluated here and again by that chunk, from symmetric
+    /// scalars, so both ends see the same bits. Sums run in the fixed pair order of
+    /// [`Neighbourhood::for_each_chunk_pair`].
     fn chunk_rates<const D: usize>(
         &self,
         hood: &Neighbourhood<D>,
@@ -264,30 +267,25 @@ impl MonaghanSph {
         let end = first + out.len();
         let mut acc = vec![PairSums::<D>::default(); out.len()];
         let mut summary = RateSummary::default();
-        for i in first..end {
-            let pi = &hood.points[i];
-            hood.for_each_neighbour(i, |j, dx, r, h| {
-                let shared = j >= first && j < end;
-                if shared && j < i {
-                    return;
-                }
-                let n = dx / r;
-                let pair = self.pair(hood, i, j, &n, r, h);
-                let pj = &hood.points[j];
-                let closing = pi.v.dot(&n) - pj.v.dot(&n);
+        hood.for_each_chunk_pair(first, end, |i, j, dx, r, h, ends| {
+            let n = dx / r;
+            let pair = self.pair(hood, i, j, &n, r, h);
+            let (pi, pj) = (&hood.points[i], &hood.points[j]);
+            let closing = pi.v.dot(&n) - pj.v.dot(&n);
+            if ends.low() {
                 let mine = terms(self.config.form, pi, pj, &n, m_of(m, hood, j), &pair);
                 acc[i - first].add_terms(mine, pair.signal, closing, r);
-                if shared {
-                    let theirs = terms(self.config.form, pj, pi, &(-n), m[i], &pair);
-                    acc[j - first].add_terms(theirs, pair.signal, closing, r);
-                }
                 if j >= n_real {
                     let side = hood.ghosts[j - n_real].side as usize;
                     summary.walls.force[side] += mine.1 * m[i];
                     summary.walls.power[side] += mine.2 * m[i];
                 }
-            });
-        }
+            }
+            if ends.high() {
+                let theirs = terms(self.config.form, pj, pi, &(-n), m[i], &pair);
+                acc[j - first].add_terms(theirs, pair.signal, closing, r);
+            }
+        });
         for (k, (rate, a)) in out.iter_mut().zip(&acc).enumerate() {
             let i = first + k;
             let pi = &hood.points[i];
