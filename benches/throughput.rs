@@ -85,6 +85,8 @@ struct Row {
     normalisation_share: f64,
     pairs_share: f64,
     bytes: f64,
+    /// Bytes per particle by part: the state, then the solver's scratch.
+    parts: Vec<(&'static str, f64)>,
 }
 
 fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
@@ -124,6 +126,10 @@ fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
             normalisation_share: solver.timings.normalisation / wall,
             pairs_share: solver.timings.pair_loop / wall,
             bytes: (state_bytes + solver.scratch_bytes()) as f64 / n as f64,
+            parts: std::iter::once(("state", state_bytes))
+                .chain(solver.scratch_parts())
+                .map(|(name, b)| (name, b as f64 / n as f64))
+                .collect(),
         }
     })
 }
@@ -180,6 +186,15 @@ fn main() {
                 100.0 * r.pairs_share,
                 r.bytes
             );
+            if threads == 1 {
+                let parts: Vec<String> = r
+                    .parts
+                    .iter()
+                    .filter(|p| p.1 > 0.0)
+                    .map(|(name, b)| format!("{name} {b:.0}"))
+                    .collect();
+                println!("#   bytes/particle: {}", parts.join(", "));
+            }
         }
     }
     if args.iter().any(|a| a.parse::<usize>().is_ok()) {

@@ -123,6 +123,17 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
             .count()
     };
     assert_eq!(geometries(), 2);
+    // Each geometry exported to VTK: the exports go with their artifact.
+    for p in ["pipeline.yaml", "other.yaml"] {
+        let (code, _, err) = mesoshock(dir.path(), &["vtk", p, "--stage", "geometry"]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let exports = || {
+        std::fs::read_dir(dir.path().join("artifacts/vtk/geometry"))
+            .unwrap()
+            .count()
+    };
+    assert_eq!(exports(), 2);
     assert_eq!(
         mesoshock(
             dir.path(),
@@ -131,9 +142,9 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
         .0,
         0
     );
-    assert_eq!(geometries(), 2);
+    assert_eq!((geometries(), exports()), (2, 2));
     assert_eq!(mesoshock(dir.path(), &["gc"]).0, 0);
-    assert_eq!(geometries(), 1);
+    assert_eq!((geometries(), exports()), (1, 1));
     let (code, out, _) = mesoshock(dir.path(), &["run"]);
     assert_eq!(code, 0);
     assert!(

@@ -435,10 +435,27 @@ fn gc(pipelines: &[PathBuf], artifacts: &std::path::Path, dry_run: bool) -> Resu
     }
     let store = open_store(artifacts)?;
     let mut removed = 0;
-    let stages = std::fs::read_dir(store.root())
-        .map_err(|e| bad(format!("{}: {e}", artifacts.display())))?;
-    for stage in stages.filter_map(|e| e.ok()).filter(|e| e.path().is_dir()) {
-        for entry in std::fs::read_dir(stage.path())
+    let subfolders = |dir: &std::path::Path| -> Vec<PathBuf> {
+        std::fs::read_dir(dir)
+            .into_iter()
+            .flatten()
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| p.is_dir())
+            .collect()
+    };
+    std::fs::read_dir(store.root()).map_err(|e| bad(format!("{}: {e}", artifacts.display())))?;
+    // Keyed folders: <stage>/<key>, and one level down the VTK exports
+    // (vtk/<stage>/<key>/) and the failure records (failures/<stage>/<key>.json).
+    let mut stage_dirs = vec![];
+    for dir in subfolders(store.root()) {
+        match dir.file_name().and_then(|n| n.to_str()) {
+            Some("vtk" | "failures") => stage_dirs.extend(subfolders(&dir)),
+            _ => stage_dirs.push(dir),
+        }
+    }
+    for stage in &stage_dirs {
+        for entry in std::fs::read_dir(stage)
             .into_iter()
             .flatten()
             .filter_map(|e| e.ok())

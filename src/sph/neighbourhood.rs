@@ -108,6 +108,15 @@ impl Ends {
     }
 }
 
+/// Empty `v` with room for `needed` items and not much more: a buffer grown by doubling
+/// (or left from a larger build) would hold up to twice what the lists need.
+fn clear_to_fit<T>(v: &mut Vec<T>, needed: usize) {
+    v.clear();
+    if v.capacity() < needed || v.capacity() > needed + needed / 4 {
+        *v = Vec::with_capacity(needed);
+    }
+}
+
 /// Particles per pair chunk for n real particles: large, so few pairs cross a chunk
 /// boundary (those are visited by both chunks), yet at least eight chunks where n
 /// allows, for the threads. A function of n alone, so the chunking (and every sum)
@@ -303,8 +312,12 @@ impl<const D: usize> Neighbourhood<D> {
         self.planes = wall_planes(domain, t);
         let n = parts.len();
         self.n_real = n;
-        self.points.clear();
-        self.points.reserve(n);
+        // Room for the ghosts too (as many as last time, and some), so pushing them
+        // does not double the buffer.
+        clear_to_fit(
+            &mut self.points,
+            n + self.ghosts.len() + self.ghosts.len() / 8,
+        );
         let planes = &self.planes;
         let eta = self.smoothing.0;
         let fail = {
@@ -348,6 +361,7 @@ impl<const D: usize> Neighbourhood<D> {
         self.list_slack = SKIN * WendlandC2::<D>::support(d_min);
 
         mirror_ghosts(&parts.x, &self.planes, self.reach, &mut self.ghosts);
+        self.points.reserve_exact(self.ghosts.len());
         for k in 0..self.ghosts.len() {
             let ghost = self.ghost_point(&self.ghosts[k]);
             self.points.push(ghost);
@@ -493,7 +507,7 @@ impl<const D: usize> Neighbourhood<D> {
         self.list_start.clear();
         self.list_start.reserve(n + 1);
         self.list_start.push(0);
-        self.list.clear();
+        clear_to_fit(&mut self.list, parts.iter().map(|p| p.1.len()).sum());
         self.pair_chunk = pair_chunk(n);
         let size = self.pair_chunk;
         self.halo.clear();
@@ -706,15 +720,35 @@ impl<const D: usize> Neighbourhood<D> {
         }
     }
 
+    /// Bytes held by this evaluation's scratch, by part (for the benchmark's
+    /// memory table).
+    pub fn byte_parts(&self) -> [(&'static str, usize); 5] {
+        [
+            (
+                "points",
+                self.points.capacity() * std::mem::size_of::<Point<D>>()
+                    + self.ghosts.capacity() * std::mem::size_of::<Ghost>(),
+            ),
+            (
+                "gradients",
+                self.gradients.capacity() * std::mem::size_of::<Gradient<D>>(),
+            ),
+            ("cell grid", self.grid.bytes()),
+            (
+                "neighbour lists",
+                4 * (self.list.capacity() + self.list_start.capacity())
+                    + 4 * self.halo.iter().map(Vec::capacity).sum::<usize>(),
+            ),
+            (
+                "normalisers",
+                self.normalisers.capacity() * std::mem::size_of::<Matrix<D>>(),
+            ),
+        ]
+    }
+
     /// Bytes held by this evaluation's scratch.
     pub fn bytes(&self) -> usize {
-        self.points.capacity() * std::mem::size_of::<Point<D>>()
-            + self.ghosts.capacity() * std::mem::size_of::<Ghost>()
-            + self.gradients.capacity() * std::mem::size_of::<Gradient<D>>()
-            + self.grid.bytes()
-            + 4 * (self.list.capacity() + self.list_start.capacity())
-            + 4 * self.halo.iter().map(Vec::capacity).sum::<usize>()
-            + self.normalisers.capacity() * std::mem::size_of::<Matrix<D>>()
+        self.byte_parts().iter().map(|p| p.1).sum()
     }
 }
 

@@ -340,13 +340,25 @@ impl<const D: usize> Solver<D> {
         }
     }
 
+    /// Bytes of scratch the solver holds, by part.
+    pub fn scratch_parts(&self) -> Vec<(&'static str, usize)> {
+        let s = &self.saved;
+        let mut parts = self.hood.byte_parts().to_vec();
+        parts.push((
+            "rates",
+            self.rates.capacity() * std::mem::size_of::<Rate<D>>(),
+        ));
+        parts.push((
+            "saved stage",
+            (s.x.capacity() + s.v.capacity()) * std::mem::size_of::<Vector<D>>()
+                + (s.rho.capacity() + s.e_tot.capacity()) * 8,
+        ));
+        parts
+    }
+
     /// Bytes of scratch the solver holds.
     pub fn scratch_bytes(&self) -> usize {
-        let s = &self.saved;
-        self.hood.bytes()
-            + self.rates.capacity() * std::mem::size_of::<Rate<D>>()
-            + (s.x.capacity() + s.v.capacity()) * std::mem::size_of::<Vector<D>>()
-            + (s.rho.capacity() + s.e_tot.capacity()) * 8
+        self.scratch_parts().iter().map(|p| p.1).sum()
     }
 }
 
