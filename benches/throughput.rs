@@ -2,7 +2,8 @@
 //! (15 particles per sphere diameter D, cross-section 4 D x 4 D, periodic) with gold
 //! spheres at volume fraction 0.3 in water, everything moving at -2000 m/s onto a rigid
 //! wall. Prints particle-steps per second (one RK2 step counts once), the share of time
-//! in neighbour search, and bytes per particle; then a size sweep.
+//! in neighbour search, and bytes per particle (with its parts); then a size sweep from
+//! 1e4 to 2e6 particles.
 //!
 //! `cargo bench --bench throughput` runs it all; `-- quick` a reduced version;
 //! `-- N` only the 1 M scene with N steps per row; `-- first` first order only.
@@ -28,19 +29,19 @@ struct Scene {
     materials: Materials,
 }
 
-/// A scene of about `n` particles (length adjusted to whole lattice layers), built by
-/// the geometry stage's own placement and lattice code.
-fn scene(n: usize) -> Scene {
-    let spacing = D_SPHERE / PER_D as f64;
-    let ny = 4 * PER_D;
+/// A scene of about `n` particles at `per_d` particles per D (length adjusted to whole
+/// lattice layers), built by the geometry stage's own placement and lattice code.
+fn scene(n: usize, per_d: usize) -> Scene {
+    let spacing = D_SPHERE / per_d as f64;
+    let ny = 4 * per_d;
     // Random addition reaches phi = 0.3 only in a box a few spheres long.
-    let nx = (n / (ny * ny)).max(3 * PER_D);
+    let nx = (n / (ny * ny)).max(3 * per_d);
     let lx = nx as f64 * spacing;
     let ly = ny as f64 * spacing;
     let g = GeometryParams {
         dims: 3,
         diameter: D_SPHERE,
-        particles_per_diameter: PER_D as u32,
+        particles_per_diameter: per_d as u32,
         fluid_length: 0.0,
         suspension_length: lx,
         cross_section: ly,
@@ -160,7 +161,7 @@ fn main() {
             .map(|n| n.get())
             .unwrap_or(1)
     );
-    let sc = scene(big);
+    let sc = scene(big, PER_D);
     println!(
         "{:>9} {:>6} {:>7} {:>16} {:>13} {:>14} {:>11} {:>10}",
         "particles",
@@ -204,24 +205,28 @@ fn main() {
         "\n# size sweep, first order, 2 threads: cost per particle-step (core-ns = 2 x wall ns)"
     );
     println!(
-        "# the cross-section stays 4 D x 4 D (3600 particles a layer); sizes differ in length"
+        "# the cross-section stays 4 D x 4 D and the box at least 3 D long (random addition \
+         stalls in shorter ones), so below 1.6e5 particles the spheres get fewer particles \
+         per D; the lattice, and so the work per particle, is the same"
     );
     println!(
-        "{:>9} {:>16} {:>14} {:>10}",
-        "particles", "particle-steps/s", "core-ns/step", "bytes/part"
+        "{:>9} {:>6} {:>16} {:>14} {:>10}",
+        "particles", "per D", "particle-steps/s", "core-ns/step", "bytes/part"
     );
     let sizes: &[usize] = if quick {
-        &[200_000]
+        &[10_000, 200_000]
     } else {
-        &[200_000, 500_000, 1_000_000, 2_000_000]
+        &[10_000, 30_000, 100_000, 300_000, 1_000_000, 2_000_000]
     };
     for &n in sizes {
-        let sc = scene(n);
-        let s = if n <= 200_000 { steps * 4 } else { steps };
+        let per_d = ((n as f64 / 48.0).cbrt().floor() as usize).clamp(4, PER_D);
+        let sc = scene(n, per_d);
+        let s = steps * (1_000_000 / n).clamp(1, 20);
         let r = measure(&sc, Order::First, 2, s);
         println!(
-            "{:>9} {:>16.3e} {:>14.1} {:>10.0}",
+            "{:>9} {:>6} {:>16.3e} {:>14.1} {:>10.0}",
             r.n,
+            per_d,
             r.rate,
             1e9 / r.rate * 2.0,
             r.bytes

@@ -17,11 +17,11 @@ use std::fmt;
 /// Solver memory per particle in 3D, bytes: state plus scratch (cargo bench --bench
 /// throughput, 1 M particles), first and second order. 1D and 2D need less (fewer
 /// neighbours); the 3D figure is used as the bound.
-const BYTES_PER_PARTICLE: [f64; 2] = [614.0, 711.0];
+const BYTES_PER_PARTICLE: [f64; 2] = [468.0, 565.0];
 
 /// Particle-steps per second on one thread and on two (the same benchmark), first and
 /// second order.
-const THROUGHPUT: [[f64; 2]; 2] = [[1.81e5, 3.30e5], [1.43e5, 2.35e5]];
+const THROUGHPUT: [[f64; 2]; 2] = [[1.6e5, 2.7e5], [1.4e5, 2.3e5]];
 
 /// The signal speed that sets dt, over the fluid's shock speed c + s v0 relative to the
 /// fluid, while the shock is in the pure fluid and once it is in the suspension: the
