@@ -471,8 +471,8 @@ impl<const D: usize> Neighbourhood<D> {
 
     /// Forward neighbour lists of the real particles from one cell scan, so the passes
     /// that follow (moments, gradients, pairs) iterate plain lists, each pair once, in
-    /// ascending order; and each pair chunk's halo. Chunks are joined in order: the lists are the same for
-    /// any thread count.
+    /// ascending order; and each pair chunk's halo. Chunks are joined in order: the
+    /// lists are the same for any thread count.
     fn build_lists(&mut self) {
         let n = self.n_real;
         // Per build chunk: list lengths, lists, and each particle's farthest real
@@ -838,7 +838,7 @@ mod tests {
     }
 
     /// The pair chunks, halos included, update each end of every pair within support
-    /// exactly once: on a scene of three pair chunks with a moving wall, against the
+    /// exactly once: on a scene of four pair chunks between two walls, against the
     /// pairs a brute-force search finds.
     #[test]
     fn pair_chunks_update_each_end_of_each_pair_once() {
