@@ -107,6 +107,18 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
         .unwrap();
     assert!((phi - 0.3).abs() < 0.02, "realised phi {phi}");
     assert_eq!(doc["manifest"]["stage"], "geometry");
+    // show by key finds the analysis, not the figures drawn under the same key.
+    let figures = dir.path().join("artifacts/figures");
+    let key = std::fs::read_dir(dir.path().join("artifacts/analysis"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .find(|k| figures.join(k).is_dir())
+        .expect("a run draws its figures under its analysis key");
+    let (code, out, err) = mesoshock(dir.path(), &["show", &key, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let doc: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(doc["manifest"]["stage"], "analysis");
     // gc: a second pipeline's geometry goes unless that pipeline is named.
     std::fs::write(
         dir.path().join("other.yaml"),

@@ -356,6 +356,8 @@ fn show(
         let stage = std::fs::read_dir(store.root())
             .map_err(|e| bad(format!("{}: {e}", artifacts.display())))?
             .filter_map(|e| e.ok())
+            // figures/<analysis key>/ holds drawings, not an artifact with a manifest.
+            .filter(|e| e.file_name() != "figures")
             .find(|e| e.path().join(what).is_dir())
             .map(|e| e.file_name().to_string_lossy().into_owned())
             .ok_or_else(|| {
