@@ -85,9 +85,15 @@ struct Row {
     search_share: f64,
     normalisation_share: f64,
     pairs_share: f64,
-    bytes: f64,
     /// Bytes per particle by part: the state, then the solver's scratch.
     parts: Vec<(&'static str, f64)>,
+}
+
+impl Row {
+    /// Bytes per particle in all.
+    fn bytes(&self) -> f64 {
+        self.parts.iter().map(|p| p.1).sum()
+    }
 }
 
 fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
@@ -126,7 +132,6 @@ fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
             search_share: solver.timings.neighbour_search / wall,
             normalisation_share: solver.timings.normalisation / wall,
             pairs_share: solver.timings.pair_loop / wall,
-            bytes: (state_bytes + solver.scratch_bytes()) as f64 / n as f64,
             parts: std::iter::once(("state", state_bytes))
                 .chain(solver.scratch_parts())
                 .map(|(name, b)| (name, b as f64 / n as f64))
@@ -185,7 +190,7 @@ fn main() {
                 100.0 * r.search_share,
                 100.0 * r.normalisation_share,
                 100.0 * r.pairs_share,
-                r.bytes
+                r.bytes()
             );
             if threads == 1 {
                 let parts: Vec<String> = r
@@ -229,7 +234,7 @@ fn main() {
             per_d,
             r.rate,
             1e9 / r.rate * 2.0,
-            r.bytes
+            r.bytes()
         );
     }
 }

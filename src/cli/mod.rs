@@ -353,13 +353,9 @@ fn show(
 ) -> Result<(), Failure> {
     let store = open_store(artifacts)?;
     let (stage, key) = if what.len() == 64 && what.chars().all(|c| c.is_ascii_hexdigit()) {
-        let stage = std::fs::read_dir(store.root())
+        let stage = store
+            .stage_holding(&Key(what.to_string()))
             .map_err(|e| bad(format!("{}: {e}", artifacts.display())))?
-            .filter_map(|e| e.ok())
-            // figures/<analysis key>/ holds drawings, not an artifact with a manifest.
-            .filter(|e| e.file_name() != "figures")
-            .find(|e| e.path().join(what).is_dir())
-            .map(|e| e.file_name().to_string_lossy().into_owned())
             .ok_or_else(|| {
                 bad(format!(
                     "no artifact with key {what} in {}",
@@ -437,22 +433,19 @@ fn gc(pipelines: &[PathBuf], artifacts: &std::path::Path, dry_run: bool) -> Resu
     }
     let store = open_store(artifacts)?;
     let mut removed = 0;
-    let subfolders = |dir: &std::path::Path| -> Vec<PathBuf> {
-        std::fs::read_dir(dir)
-            .into_iter()
-            .flatten()
+    let subfolders = |dir: &std::path::Path| -> std::io::Result<Vec<PathBuf>> {
+        Ok(std::fs::read_dir(dir)?
             .filter_map(|e| e.ok())
             .map(|e| e.path())
             .filter(|p| p.is_dir())
-            .collect()
+            .collect())
     };
-    std::fs::read_dir(store.root()).map_err(|e| bad(format!("{}: {e}", artifacts.display())))?;
     // Keyed folders: <stage>/<key>, and one level down the VTK exports
     // (vtk/<stage>/<key>/) and the failure records (failures/<stage>/<key>.json).
     let mut stage_dirs = vec![];
-    for dir in subfolders(store.root()) {
+    for dir in subfolders(store.root()).map_err(|e| bad(format!("{}: {e}", artifacts.display())))? {
         match dir.file_name().and_then(|n| n.to_str()) {
-            Some("vtk" | "failures") => stage_dirs.extend(subfolders(&dir)),
+            Some("vtk" | "failures") => stage_dirs.extend(subfolders(&dir).unwrap_or_default()),
             _ => stage_dirs.push(dir),
         }
     }

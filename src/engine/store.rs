@@ -107,6 +107,26 @@ impl Store {
         &self.root
     }
 
+    /// The stage folder that holds an artifact with this key: one whose <key>/ has a
+    /// manifest, else (a corrupt artifact) any that has <key>/. Other folders keyed the
+    /// same way, figures/<analysis key>/ among them, hold no manifest, so an intact
+    /// artifact always wins over them.
+    pub fn stage_holding(&self, key: &Key) -> io::Result<Option<String>> {
+        let mut with_key = vec![];
+        for entry in fs::read_dir(&self.root)?.filter_map(|e| e.ok()) {
+            let dir = entry.path().join(&key.0);
+            if dir.is_dir() {
+                let name = entry.file_name().to_string_lossy().into_owned();
+                if dir.join(MANIFEST).is_file() {
+                    return Ok(Some(name));
+                }
+                with_key.push(name);
+            }
+        }
+        with_key.sort();
+        Ok(with_key.into_iter().next())
+    }
+
     /// The published folder of a key.
     pub fn artifact_dir(&self, stage: &str, key: &Key) -> PathBuf {
         self.root.join(stage).join(&key.0)

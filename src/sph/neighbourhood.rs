@@ -18,7 +18,7 @@ use super::{CHUNK, Matrix, Vector};
 /// lists of a step's first stage still hold at its second.
 pub const SKIN: f64 = 0.15;
 use crate::physics::kernel::WendlandC2;
-use crate::physics::riemann::{RiemannSide, Vertex};
+use crate::physics::riemann::Vertex;
 
 /// One point as its neighbours see it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -254,13 +254,7 @@ fn derive<const D: usize>(
         _ => vol.cbrt(),
     } * eta;
     let b = eos.hugoniot_slope();
-    let vertex = Vertex::of(&RiemannSide {
-        rho,
-        u: 0.0,
-        p: st.p,
-        a: st.c,
-        b,
-    });
+    let vertex = Vertex::new(rho, st.c, b);
     Ok(Point {
         x,
         v,
@@ -744,11 +738,6 @@ impl<const D: usize> Neighbourhood<D> {
                 self.normalisers.capacity() * std::mem::size_of::<Matrix<D>>(),
             ),
         ]
-    }
-
-    /// Bytes held by this evaluation's scratch.
-    pub fn bytes(&self) -> usize {
-        self.byte_parts().iter().map(|p| p.1).sum()
     }
 }
 

@@ -2,8 +2,9 @@
 //! neighbours of a point lie in its 5^D block of cells, of which only those whose box
 //! comes within the reach of the point are scanned: in 3D at most 15.6 reach^3 of
 //! space, less after that cut, against 27 reach^3 for the 3^D block of reach-wide
-//! cells. Periodic axes wrap, with the minimum-image displacement. Points are bucketed by a stable counting sort, so the
-//! order in which a point meets its candidates is fixed by the input order alone.
+//! cells. Periodic axes wrap, with the minimum-image displacement. Points are bucketed
+//! by a stable counting sort, so the order in which a point meets its candidates is
+//! fixed by the input order alone.
 
 use super::Vector;
 use super::domain::{Axis, Domain};
@@ -60,8 +61,9 @@ impl<const D: usize> Default for CellGrid<D> {
 
 impl<const D: usize> CellGrid<D> {
     /// Bucket `points` into cells no narrower than `reach` / 2 (m), `reach` being the
-    /// largest distance a caller asks about. Periodic axes must be at least two kernel supports long
-    /// (`support`, m), so each interacting pair meets through one image only.
+    /// largest distance a caller asks about. Periodic axes must be at least two kernel
+    /// supports long (`support`, m), so each interacting pair meets through one image
+    /// only.
     pub fn build<P: Positioned<D>>(
         &mut self,
         points: &[P],

@@ -355,11 +355,6 @@ impl<const D: usize> Solver<D> {
         ));
         parts
     }
-
-    /// Bytes of scratch the solver holds.
-    pub fn scratch_bytes(&self) -> usize {
-        self.scratch_parts().iter().map(|p| p.1).sum()
-    }
 }
 
 /// Apply `f(i, x, v, rho, e_tot)` to every particle, in parallel over fixed chunks.

@@ -33,10 +33,23 @@ fn signed_square(y: f64) -> f64 {
 
 #[inline]
 fn dukowicz(l: &RiemannSide, r: &RiemannSide) -> Contact {
+    solve_with_vertices(l, r, &Vertex::of(l), &Vertex::of(r))
+}
+
+/// [`Dukowicz`]'s solution given the two sides' vertices ([`Vertex::of`], computed once
+/// per particle by a pair loop): the same bits, and the same acoustic fallback for a
+/// side with B = 0.
+#[inline]
+pub fn solve_with_vertices(
+    l: &RiemannSide,
+    r: &RiemannSide,
+    v_l: &Vertex,
+    v_r: &Vertex,
+) -> Contact {
     if l.b <= 0.0 || r.b <= 0.0 {
         return acoustic(l, r);
     }
-    two_shock(l, r, &Vertex::of(l), &Vertex::of(r))
+    two_shock(l, r, v_l, v_r)
 }
 
 /// Where one side's completed square has its vertex, relative to the side's state:
@@ -56,10 +69,16 @@ impl Vertex {
     /// takes such pairs).
     #[inline]
     pub fn of(s: &RiemannSide) -> Self {
-        if s.b > 0.0 {
+        Self::new(s.rho, s.a, s.b)
+    }
+
+    /// The vertex offsets of a state of density rho, sound speed a and Hugoniot slope b.
+    #[inline]
+    pub fn new(rho: f64, a: f64, b: f64) -> Self {
+        if b > 0.0 {
             Self {
-                du: s.a / (2.0 * s.b),
-                dp: s.rho * s.a * s.a / (4.0 * s.b),
+                du: a / (2.0 * b),
+                dp: rho * a * a / (4.0 * b),
             }
         } else {
             Self::default()
@@ -67,10 +86,9 @@ impl Vertex {
     }
 }
 
-/// The two-shock solution of two sides with B > 0, given their vertices
-/// ([`Vertex::of`]); the same bits as [`Dukowicz`]'s `solve`.
+/// The two-shock solution of two sides with B > 0, given their vertices.
 #[inline]
-pub fn two_shock(l: &RiemannSide, r: &RiemannSide, v_l: &Vertex, v_r: &Vertex) -> Contact {
+fn two_shock(l: &RiemannSide, r: &RiemannSide, v_l: &Vertex, v_r: &Vertex) -> Contact {
     let b_l = l.rho * l.b;
     let b_r = r.rho * r.b;
     let us_l = l.u + v_l.du;

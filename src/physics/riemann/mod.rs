@@ -7,7 +7,7 @@ mod acoustic;
 mod dukowicz;
 
 pub use acoustic::Acoustic;
-pub use dukowicz::{Dukowicz, Vertex, two_shock};
+pub use dukowicz::{Dukowicz, Vertex, solve_with_vertices};
 
 /// One side of a pair Riemann problem.
 #[derive(Clone, Copy, Debug, PartialEq)]

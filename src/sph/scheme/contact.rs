@@ -41,7 +41,7 @@
 use super::reconstruct::Limiter;
 use super::{PairSums, Rate, RateSummary, Scheme, in_chunks};
 use crate::physics::kernel::WendlandC2;
-use crate::physics::riemann::{Contact, Dukowicz, PairSolver, RiemannSide, two_shock};
+use crate::physics::riemann::{Contact, RiemannSide, solve_with_vertices};
 use crate::sph::Vector;
 use crate::sph::consistency::pair_factor;
 use crate::sph::neighbourhood::{Neighbourhood, Point};
@@ -180,11 +180,7 @@ impl ContactSph {
             a: pb.c,
             b: pb.b,
         };
-        if pa.b > 0.0 && pb.b > 0.0 {
-            two_shock(&left, &right, &pa.vertex, &pb.vertex)
-        } else {
-            Dukowicz.solve(&left, &right)
-        }
+        solve_with_vertices(&left, &right, &pa.vertex, &pb.vertex)
     }
 }
 
@@ -265,8 +261,7 @@ impl<const D: usize> PairSums<D> {
             EnergySplit::Star => p_star * u_star * w,
             EnergySplit::Centred => p_star * 0.5 * (u_me + u_other) * w,
         };
-        self.signal = self.signal.max(me.c + me.b * (u_star - u_me).abs());
-        self.closing_dt = self.closing_dt.min(closing_dt);
+        self.note(me.c + me.b * (u_star - u_me).abs(), closing_dt);
     }
 }
 

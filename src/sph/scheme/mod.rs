@@ -136,12 +136,12 @@ impl<const D: usize> Default for PairSums<D> {
 }
 
 impl<const D: usize> PairSums<D> {
-    /// Note a pair's signal speed and, when it approaches (`closing` > 0, m/s), the time
-    /// it needs to close its distance `r`.
+    /// Note a pair's signal speed and its closing time ([`Self::closing_time`], the
+    /// same for both ends, so computed once per pair).
     #[inline]
-    fn limit(&mut self, signal: f64, closing: f64, r: f64) {
+    fn note(&mut self, signal: f64, closing_dt: f64) {
         self.signal = self.signal.max(signal);
-        self.closing_dt = self.closing_dt.min(Self::closing_time(closing, r));
+        self.closing_dt = self.closing_dt.min(closing_dt);
     }
 
     /// The time a pair approaching at `closing` (m/s) needs to close its distance r;

@@ -210,11 +210,11 @@ fn terms<const D: usize>(
 impl<const D: usize> PairSums<D> {
     /// Add one end's (drho, dv, dE) terms and the pair's limits.
     #[inline]
-    fn add_terms(&mut self, t: (f64, Vector<D>, f64), signal: f64, closing: f64, r: f64) {
+    fn add_terms(&mut self, t: (f64, Vector<D>, f64), signal: f64, closing_dt: f64) {
         self.drho += t.0;
         self.dv += t.1;
         self.de += t.2;
-        self.limit(signal, closing, r);
+        self.note(signal, closing_dt);
     }
 }
 
@@ -271,10 +271,10 @@ impl MonaghanSph {
             let n = dx / r;
             let pair = self.pair(hood, i, j, &n, r, h);
             let (pi, pj) = (&hood.points[i], &hood.points[j]);
-            let closing = pi.v.dot(&n) - pj.v.dot(&n);
+            let closing_dt = PairSums::<D>::closing_time(pi.v.dot(&n) - pj.v.dot(&n), r);
             if ends.low() {
                 let mine = terms(self.config.form, pi, pj, &n, m_of(m, hood, j), &pair);
-                acc[i - first].add_terms(mine, pair.signal, closing, r);
+                acc[i - first].add_terms(mine, pair.signal, closing_dt);
                 if j >= n_real {
                     let side = hood.ghosts[j - n_real].side as usize;
                     summary.walls.force[side] += mine.1 * m[i];
@@ -283,7 +283,7 @@ impl MonaghanSph {
             }
             if ends.high() {
                 let theirs = terms(self.config.form, pj, pi, &(-n), m[i], &pair);
-                acc[j - first].add_terms(theirs, pair.signal, closing, r);
+                acc[j - first].add_terms(theirs, pair.signal, closing_dt);
             }
         });
         for (k, (rate, a)) in out.iter_mut().zip(&acc).enumerate() {
