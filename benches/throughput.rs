@@ -2,12 +2,15 @@
 //! (15 particles per sphere diameter D, cross-section 4 D x 4 D, periodic) with gold
 //! spheres at volume fraction 0.3 in water, everything moving at -2000 m/s onto a rigid
 //! wall. Prints particle-steps per second (one RK2 step counts once), the share of time
-//! in neighbour search, and bytes per particle (with its parts); then a size sweep from
-//! 1e4 to 2e6 particles.
+//! in neighbour search, and bytes per particle (with its parts, and the peak during the
+//! timed steps, transient buffers included, from a counting allocator); then a size
+//! sweep from 1e4 to 2e6 particles.
 //!
 //! `cargo bench --bench throughput` runs it all; `-- quick` a reduced version;
 //! `-- N` only the 1 M scene with N steps per row; `-- first` first order only.
 
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use mesoshock::config::GeometryParams;
@@ -19,6 +22,34 @@ use mesoshock::sph::scheme::{ContactConfig, ContactSph, Order};
 use mesoshock::sph::solver::{Integrator, Solver};
 use mesoshock::sph::timestep::TimeStepRule;
 use mesoshock::stages::geometry::{build_scene, place_inclusions};
+
+/// The system allocator, counting the bytes in use and their peak, so the benchmark
+/// reports what a step needs at its worst, not only the buffers it keeps.
+struct Counting;
+
+static IN_USE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        // SAFETY: forwarded unchanged to the system allocator.
+        let p = unsafe { System.alloc(layout) };
+        if !p.is_null() {
+            let now = IN_USE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
+            PEAK.fetch_max(now, Ordering::Relaxed);
+        }
+        p
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.dealloc(ptr, layout) };
+        IN_USE.fetch_sub(layout.size(), Ordering::Relaxed);
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
 
 const D_SPHERE: f64 = 1e-6;
 const PER_D: usize = 15;
@@ -87,6 +118,9 @@ struct Row {
     pairs_share: f64,
     /// Bytes per particle by part: the state, then the solver's scratch.
     parts: Vec<(&'static str, f64)>,
+    /// Bytes per particle in use at the peak of the timed steps (the state, the
+    /// solver, and every transient buffer of a step).
+    peak: f64,
 }
 
 impl Row {
@@ -102,6 +136,7 @@ fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
         .build()
         .expect("thread pool");
     pool.install(|| {
+        let base = IN_USE.load(Ordering::Relaxed);
         let config = ContactConfig {
             order,
             ..ContactConfig::default()
@@ -119,11 +154,13 @@ fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
             .step(&mut state, f64::INFINITY)
             .expect("warm-up step");
         solver.timings = Default::default();
+        PEAK.store(IN_USE.load(Ordering::Relaxed), Ordering::Relaxed);
         let clock = Instant::now();
         for _ in 0..steps {
             solver.step(&mut state, f64::INFINITY).expect("stable step");
         }
         let wall = clock.elapsed().as_secs_f64();
+        let peak = PEAK.load(Ordering::Relaxed).saturating_sub(base);
         let n = state.particles.len();
         let state_bytes = n * (2 * 24 + 3 * 8 + 1);
         Row {
@@ -136,6 +173,7 @@ fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
                 .chain(solver.scratch_parts())
                 .map(|(name, b)| (name, b as f64 / n as f64))
                 .collect(),
+            peak: peak as f64 / n as f64,
         }
     })
 }
@@ -168,7 +206,7 @@ fn main() {
     );
     let sc = scene(big, PER_D);
     println!(
-        "{:>9} {:>6} {:>7} {:>16} {:>13} {:>14} {:>11} {:>10}",
+        "{:>9} {:>6} {:>7} {:>16} {:>13} {:>14} {:>11} {:>10} {:>10}",
         "particles",
         "order",
         "threads",
@@ -176,13 +214,14 @@ fn main() {
         "search share",
         "normalisation",
         "pair share",
-        "bytes/part"
+        "bytes/part",
+        "peak B/p"
     );
     for &order in orders {
         for threads in [1, 2] {
             let r = measure(&sc, order, threads, steps);
             println!(
-                "{:>9} {:>6} {:>7} {:>16.3e} {:>12.1}% {:>13.1}% {:>10.1}% {:>10.0}",
+                "{:>9} {:>6} {:>7} {:>16.3e} {:>12.1}% {:>13.1}% {:>10.1}% {:>10.0} {:>10.0}",
                 r.n,
                 format!("{order:?}"),
                 threads,
@@ -190,7 +229,8 @@ fn main() {
                 100.0 * r.search_share,
                 100.0 * r.normalisation_share,
                 100.0 * r.pairs_share,
-                r.bytes()
+                r.bytes(),
+                r.peak
             );
             if threads == 1 {
                 let parts: Vec<String> = r
@@ -215,8 +255,8 @@ fn main() {
          per D; the lattice, and so the work per particle, is the same"
     );
     println!(
-        "{:>9} {:>6} {:>16} {:>14} {:>10}",
-        "particles", "per D", "particle-steps/s", "core-ns/step", "bytes/part"
+        "{:>9} {:>6} {:>16} {:>14} {:>10} {:>10}",
+        "particles", "per D", "particle-steps/s", "core-ns/step", "bytes/part", "peak B/p"
     );
     let sizes: &[usize] = if quick {
         &[10_000, 200_000]
@@ -229,12 +269,13 @@ fn main() {
         let s = steps * (1_000_000 / n).clamp(1, 20);
         let r = measure(&sc, Order::First, 2, s);
         println!(
-            "{:>9} {:>6} {:>16.3e} {:>14.1} {:>10.0}",
+            "{:>9} {:>6} {:>16.3e} {:>14.1} {:>10.0} {:>10.0}",
             r.n,
             per_d,
             r.rate,
             1e9 / r.rate * 2.0,
-            r.bytes()
+            r.bytes(),
+            r.peak
         );
     }
 }

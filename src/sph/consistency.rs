@@ -23,6 +23,35 @@ fn components(d: usize) -> &'static [(usize, usize)] {
     }
 }
 
+/// A symmetric D x D tensor by its components (diagonal first, as [`components`]
+/// orders them): B_i is symmetric, so a particle keeps 6 numbers of its 9 in 3D (24 B).
+/// Unused slots are zero.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Symmetric<const D: usize>([f64; 6]);
+
+impl<const D: usize> Symmetric<D> {
+    /// The upper triangle of `m`, which must be symmetric: B is built so, exactly.
+    pub fn from_matrix(m: &Matrix<D>) -> Self {
+        debug_assert!(m == &m.transpose(), "not symmetric: {m}");
+        let mut c = [0.0; 6];
+        for (k, &(a, b)) in components(D).iter().enumerate() {
+            c[k] = m[(a, b)];
+        }
+        Self(c)
+    }
+
+    /// The full tensor.
+    #[inline]
+    pub fn to_matrix(&self) -> Matrix<D> {
+        let mut m = Matrix::<D>::zeros();
+        for (k, &(a, b)) in components(D).iter().enumerate() {
+            m[(a, b)] = self.0[k];
+            m[(b, a)] = self.0[k];
+        }
+        m
+    }
+}
+
 /// Accumulates one particle's fourth moments; `finish` solves for B.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Normaliser<const D: usize> {
@@ -53,7 +82,11 @@ impl<const D: usize> Normaliser<D> {
 
     /// B with sum_j w_j (n (x) n)(n . B n) = I; falls back to the inverse of the second
     /// moment, then to the identity, when the neighbourhood is too sparse to fix B.
-    pub fn finish(&self) -> Matrix<D> {
+    pub fn finish(&self) -> Symmetric<D> {
+        Symmetric::from_matrix(&self.solve())
+    }
+
+    fn solve(&self) -> Matrix<D> {
         let comps = components(D);
         let m = comps.len();
         // S = G diag(twice): n . B n counts each off-diagonal component of B twice.
@@ -105,6 +138,8 @@ impl<const D: usize> Normaliser<D> {
             second[(b, a)] = v;
         }
         match second.try_inverse() {
+            // The cofactor inverse of a symmetric matrix is symmetric, bit for bit
+            // (`inverse_of_symmetric_is_symmetric`).
             Some(inv) if inv.iter().all(|v| v.is_finite()) && inv.cholesky().is_some() => inv,
             _ => Matrix::identity(),
         }
@@ -113,8 +148,8 @@ impl<const D: usize> Normaliser<D> {
 
 /// The symmetric pair factor k_ij for direction n.
 #[inline]
-pub fn pair_factor<const D: usize>(b_i: &Matrix<D>, b_j: &Matrix<D>, n: &Vector<D>) -> f64 {
-    0.5 * ((b_i * n).dot(n) + (b_j * n).dot(n))
+pub fn pair_factor<const D: usize>(b_i: &Symmetric<D>, b_j: &Symmetric<D>, n: &Vector<D>) -> f64 {
+    0.5 * ((b_i.to_matrix() * n).dot(n) + (b_j.to_matrix() * n).dot(n))
 }
 
 #[cfg(test)]
@@ -164,6 +199,37 @@ mod tests {
         }
         let err = (a - Matrix::<D>::identity()).abs().max();
         assert!(err < 1e-12, "spacings {s:?}: sum = {a}");
+    }
+
+    /// The fallback's inverse is stored by its upper triangle: it must be symmetric
+    /// exactly, or the stored tensor would differ from the computed one.
+    #[test]
+    fn inverse_of_symmetric_is_symmetric() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..10_000 {
+            let a = Matrix::<3>::from_fn(|_, _| next() - 0.5);
+            let m = a * a.transpose() + Matrix::<3>::identity() * next();
+            let m = Matrix::<3>::from_fn(|r, c| m[(r.min(c), r.max(c))]);
+            let inv = m.try_inverse().expect("positive definite");
+            assert_eq!(inv, inv.transpose(), "inverse of {m}");
+            let m2 = Matrix::<2>::from_fn(|r, c| m[(r, c)]);
+            let inv2 = m2.try_inverse().expect("positive definite");
+            assert_eq!(inv2, inv2.transpose(), "inverse of {m2}");
+        }
+    }
+
+    #[test]
+    fn symmetric_storage_round_trips() {
+        let m = Matrix::<3>::new(1.0, 2.0, 3.0, 2.0, 4.0, 5.0, 3.0, 5.0, 6.0);
+        assert_eq!(Symmetric::from_matrix(&m).to_matrix(), m);
+        let m = Matrix::<2>::new(1.0, 2.0, 2.0, 4.0);
+        assert_eq!(Symmetric::from_matrix(&m).to_matrix(), m);
     }
 
     #[test]

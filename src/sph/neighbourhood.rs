@@ -7,7 +7,7 @@
 use rayon::prelude::*;
 
 use super::boundary::{Ghost, Side, WallPlane, mirror_ghosts, wall_planes};
-use super::consistency::Normaliser;
+use super::consistency::{Normaliser, Symmetric};
 use super::domain::Domain;
 use super::guard::{Failure, ParticleFailure, first_failure};
 use super::neighbours::{CellGrid, Positioned};
@@ -109,11 +109,13 @@ impl Ends {
 }
 
 /// Empty `v` with room for `needed` items and not much more: a buffer grown by doubling
-/// (or left from a larger build) would hold up to twice what the lists need.
+/// (or left from a larger build) would hold up to twice what the lists need. The old
+/// buffer is freed before the new one is taken, so the two never coexist.
 fn clear_to_fit<T>(v: &mut Vec<T>, needed: usize) {
     v.clear();
     if v.capacity() < needed || v.capacity() > needed + needed / 4 {
-        *v = Vec::with_capacity(needed);
+        *v = Vec::new();
+        v.reserve_exact(needed);
     }
 }
 
@@ -180,19 +182,20 @@ pub struct Neighbourhood<const D: usize> {
     list_slack: f64,
     /// Per-point gradients (empty unless requested).
     pub gradients: Vec<Gradient<D>>,
-    /// Forward neighbour list of real particle i (only j > i, so each pair is listed
-    /// once; ghosts come after every real particle, so a wall pair is always listed):
-    /// list[list_start[i]..list_start[i + 1]].
-    pub list_start: Vec<u32>,
-    /// Concatenated forward neighbour lists (point indices, ghosts included).
-    pub list: Vec<u32>,
+    /// Forward neighbour lists (only j > i, so each pair is listed once; ghosts come
+    /// after every real particle, so a wall pair is always listed), one buffer per
+    /// build chunk of CHUNK particles ([`Self::forward_list`]).
+    lists: Vec<Vec<u32>>,
+    /// Where the list of real particle i ends in its chunk's buffer; it starts where
+    /// that of i - 1 ends, or at 0 for the first particle of a chunk.
+    list_end: Vec<u32>,
     /// Particles per pair chunk ([`pair_chunk`]).
     pub pair_chunk: usize,
     /// Per pair chunk, ascending: the particles of earlier chunks whose forward lists
     /// may reach into it (its halo).
     halo: Vec<Vec<u32>>,
     /// Per-point consistency tensor B_i (empty unless requested).
-    pub normalisers: Vec<Matrix<D>>,
+    pub normalisers: Vec<Symmetric<D>>,
 }
 
 /// Derived quantities of particle i, or the reason it is unphysical.
@@ -385,7 +388,7 @@ impl<const D: usize> Neighbourhood<D> {
         t: f64,
     ) -> Result<bool, ParticleFailure> {
         let n = parts.len();
-        if n != self.n_real || n == 0 || self.list_start.len() != n + 1 {
+        if n != self.n_real || n == 0 || self.list_end.len() != n {
             self.build(parts, materials, domain, t)?;
             return Ok(false);
         }
@@ -465,59 +468,71 @@ impl<const D: usize> Neighbourhood<D> {
 
     /// Forward neighbour lists of the real particles from one cell scan, so the passes
     /// that follow (moments, gradients, pairs) iterate plain lists, each pair once, in
-    /// ascending order; and each pair chunk's halo. Chunks are joined in order: the
-    /// lists are the same for any thread count.
+    /// ascending order; and each pair chunk's halo. Each build chunk refills its own
+    /// buffer in place, so a rebuild never holds a second copy of the lists; the lists
+    /// are the same for any thread count.
     fn build_lists(&mut self) {
         let n = self.n_real;
-        // Per build chunk: list lengths, lists, and each particle's farthest real
-        // neighbour.
-        type Lists = (Vec<u32>, Vec<u32>, Vec<u32>);
-        let parts: Vec<Lists> = (0..n.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let mut counts = Vec::with_capacity(CHUNK);
-                let mut list = Vec::with_capacity(CHUNK * 16);
-                let mut far = Vec::with_capacity(CHUNK);
-                for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+        let mut lists = std::mem::take(&mut self.lists);
+        let mut ends = std::mem::take(&mut self.list_end);
+        lists.resize_with(n.div_ceil(CHUNK), Vec::new);
+        ends.clear();
+        ends.resize(n, 0);
+        lists
+            .par_iter_mut()
+            .zip(ends.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(c, (list, ends))| {
+                list.clear();
+                for (k, end) in ends.iter_mut().enumerate() {
+                    let i = c * CHUNK + k;
                     let before = list.len();
-                    let mut farthest = i;
                     self.scan_neighbours(i, |j, _, _, _| {
                         if j > i {
                             list.push(j as u32);
-                            if j < n {
-                                farthest = farthest.max(j);
-                            }
                         }
                     });
                     // Ascending j: the pair order (and so every sum) then depends on the
                     // set of neighbours alone, not on the cells that found them.
                     list[before..].sort_unstable();
-                    counts.push((list.len() - before) as u32);
-                    far.push(farthest as u32);
+                    *end = list.len() as u32;
                 }
-                (counts, list, far)
-            })
-            .collect();
-        self.list_start.clear();
-        self.list_start.reserve(n + 1);
-        self.list_start.push(0);
-        clear_to_fit(&mut self.list, parts.iter().map(|p| p.1.len()).sum());
+                // A buffer that grew by doubling holds up to twice its list.
+                if list.capacity() > list.len() + list.len() / 4 {
+                    list.shrink_to(list.len() + list.len() / 8);
+                }
+            });
+        self.lists = lists;
+        self.list_end = ends;
         self.pair_chunk = pair_chunk(n);
         let size = self.pair_chunk;
         self.halo.clear();
         self.halo.resize(n.div_ceil(size), Vec::new());
-        let mut i = 0;
-        for (counts, list, far) in &parts {
-            for (&k, &f) in counts.iter().zip(far) {
-                let last = *self.list_start.last().expect("starts with 0");
-                self.list_start.push(last + k);
-                for halo in &mut self.halo[i / size + 1..=f as usize / size] {
-                    halo.push(i as u32);
-                }
-                i += 1;
+        for i in 0..n {
+            // The farthest real neighbour: ghosts (j >= n) sort after every real one.
+            let list = self.forward_list(i);
+            let far = list
+                .iter()
+                .rev()
+                .map(|&j| j as usize)
+                .find(|&j| j < n)
+                .unwrap_or(i);
+            for halo in &mut self.halo[i / size + 1..=far / size] {
+                halo.push(i as u32);
             }
-            self.list.extend_from_slice(list);
         }
+    }
+
+    /// The forward neighbour list of real particle i (point indices j > i, ascending;
+    /// ghosts last), within the reach of the last full build.
+    #[inline]
+    fn forward_list(&self, i: usize) -> &[u32] {
+        let start = if i.is_multiple_of(CHUNK) {
+            0
+        } else {
+            self.list_end[i - 1] as usize
+        };
+        &self.lists[i / CHUNK][start..self.list_end[i] as usize]
     }
 
     /// The view of a ghost: its source's, mirrored through its wall.
@@ -554,8 +569,7 @@ impl<const D: usize> Neighbourhood<D> {
         mut f: impl FnMut(usize, Vector<D>, f64, f64),
     ) {
         let pi = &self.points[i];
-        let (s, e) = (self.list_start[i] as usize, self.list_start[i + 1] as usize);
-        for &j in &self.list[s..e] {
+        for &j in self.forward_list(i) {
             let j = j as usize;
             let pj = &self.points[j];
             let dx = self.grid.displacement(&pi.x, &pj.x);
@@ -662,7 +676,7 @@ impl<const D: usize> Neighbourhood<D> {
         let n = self.n_real;
         let mut normalisers = std::mem::take(&mut self.normalisers);
         normalisers.clear();
-        normalisers.resize(self.points.len(), Matrix::zeros());
+        normalisers.resize(self.points.len(), Symmetric::default());
         self.in_pair_chunks(&mut normalisers[..n], |first, out| {
             let mut acc = vec![Normaliser::<D>::default(); out.len()];
             self.for_each_chunk_pair(first, first + out.len(), |i, j, dx, r, h, ends| {
@@ -682,7 +696,8 @@ impl<const D: usize> Neighbourhood<D> {
         });
         for (k, ghost) in self.ghosts.iter().enumerate() {
             let plane = self.ghost_plane(n + k);
-            normalisers[n + k] = plane.mirror_tensor(&normalisers[ghost.source as usize]);
+            let source = normalisers[ghost.source as usize].to_matrix();
+            normalisers[n + k] = Symmetric::from_matrix(&plane.mirror_tensor(&source));
         }
         self.normalisers = normalisers;
     }
@@ -730,12 +745,13 @@ impl<const D: usize> Neighbourhood<D> {
             ("cell grid", self.grid.bytes()),
             (
                 "neighbour lists",
-                4 * (self.list.capacity() + self.list_start.capacity())
+                4 * self.lists.iter().map(Vec::capacity).sum::<usize>()
+                    + 4 * self.list_end.capacity()
                     + 4 * self.halo.iter().map(Vec::capacity).sum::<usize>(),
             ),
             (
                 "normalisers",
-                self.normalisers.capacity() * std::mem::size_of::<Matrix<D>>(),
+                self.normalisers.capacity() * std::mem::size_of::<Symmetric<D>>(),
             ),
         ]
     }

@@ -38,8 +38,6 @@ pub struct CellGrid<const D: usize> {
     /// start[c]..start[c+1] index `order` for the points of cell c.
     start: Vec<u32>,
     order: Vec<u32>,
-    /// Positions in `order`: the scan reads them contiguously, cell by cell.
-    sorted_x: Vec<Vector<D>>,
     cell: Vec<u32>,
 }
 
@@ -53,7 +51,6 @@ impl<const D: usize> Default for CellGrid<D> {
             wrap: [(0.0, f64::INFINITY); D],
             start: Vec::new(),
             order: Vec::new(),
-            sorted_x: Vec::new(),
             cell: Vec::new(),
         }
     }
@@ -137,9 +134,6 @@ impl<const D: usize> CellGrid<D> {
             self.order[*slot as usize] = i as u32;
             *slot += 1;
         }
-        self.sorted_x.clear();
-        self.sorted_x
-            .extend(self.order.iter().map(|&i| *points[i as usize].position()));
         Ok(())
     }
 
@@ -241,10 +235,10 @@ impl<const D: usize> CellGrid<D> {
         let n_last = self.n[last];
         let mut scan = |c_lo: usize, c_hi: usize| {
             let (s, e) = (self.start[c_lo] as usize, self.start[c_hi + 1] as usize);
-            for (&j, xj) in self.order[s..e].iter().zip(&self.sorted_x[s..e]) {
+            for &j in &self.order[s..e] {
                 let j = j as usize;
                 if j != i {
-                    f(j, self.displacement(xi, xj));
+                    f(j, self.displacement(xi, points[j].position()));
                 }
             }
         };
@@ -296,7 +290,6 @@ impl<const D: usize> CellGrid<D> {
     /// Bytes held by the grid.
     pub fn bytes(&self) -> usize {
         4 * (self.start.capacity() + self.order.capacity() + self.cell.capacity())
-            + self.sorted_x.capacity() * std::mem::size_of::<Vector<D>>()
     }
 }
 
