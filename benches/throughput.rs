@@ -128,6 +128,17 @@ impl Row {
     fn bytes(&self) -> f64 {
         self.parts.iter().map(|p| p.1).sum()
     }
+
+    /// The parts, as "name bytes, ...".
+    fn parts_line(&self) -> String {
+        let parts: Vec<String> = self
+            .parts
+            .iter()
+            .filter(|p| p.1 > 0.0)
+            .map(|(name, b)| format!("{name} {b:.0}"))
+            .collect();
+        parts.join(", ")
+    }
 }
 
 fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
@@ -233,13 +244,7 @@ fn main() {
                 r.peak
             );
             if threads == 1 {
-                let parts: Vec<String> = r
-                    .parts
-                    .iter()
-                    .filter(|p| p.1 > 0.0)
-                    .map(|(name, b)| format!("{name} {b:.0}"))
-                    .collect();
-                println!("#   bytes/particle: {}", parts.join(", "));
+                println!("#   bytes/particle: {}", r.parts_line());
             }
         }
     }
@@ -277,5 +282,6 @@ fn main() {
             r.bytes(),
             r.peak
         );
+        println!("#   bytes/particle: {}", r.parts_line());
     }
 }

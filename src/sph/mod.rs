@@ -10,6 +10,7 @@
 pub mod boundary;
 pub mod consistency;
 pub mod domain;
+pub mod forward_lists;
 pub mod guard;
 pub mod lattice;
 pub mod neighbourhood;

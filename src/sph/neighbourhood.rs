@@ -9,6 +9,7 @@ use rayon::prelude::*;
 use super::boundary::{Ghost, Side, WallPlane, mirror_ghosts, wall_planes};
 use super::consistency::{Normaliser, Symmetric};
 use super::domain::Domain;
+use super::forward_lists::ForwardLists;
 use super::guard::{Failure, ParticleFailure, first_failure};
 use super::neighbours::{CellGrid, Positioned};
 use super::particles::{Materials, Particles};
@@ -183,12 +184,8 @@ pub struct Neighbourhood<const D: usize> {
     /// Per-point gradients (empty unless requested).
     pub gradients: Vec<Gradient<D>>,
     /// Forward neighbour lists (only j > i, so each pair is listed once; ghosts come
-    /// after every real particle, so a wall pair is always listed), one buffer per
-    /// build chunk of CHUNK particles ([`Self::forward_list`]).
-    lists: Vec<Vec<u32>>,
-    /// Where the list of real particle i ends in its chunk's buffer; it starts where
-    /// that of i - 1 ends, or at 0 for the first particle of a chunk.
-    list_end: Vec<u32>,
+    /// after every real particle, so a wall pair is always listed).
+    lists: ForwardLists,
     /// Particles per pair chunk ([`pair_chunk`]).
     pub pair_chunk: usize,
     /// Per pair chunk, ascending: the particles of earlier chunks whose forward lists
@@ -388,7 +385,7 @@ impl<const D: usize> Neighbourhood<D> {
         t: f64,
     ) -> Result<bool, ParticleFailure> {
         let n = parts.len();
-        if n != self.n_real || n == 0 || self.list_end.len() != n {
+        if n != self.n_real || n == 0 || self.lists.len() != n {
             self.build(parts, materials, domain, t)?;
             return Ok(false);
         }
@@ -468,71 +465,30 @@ impl<const D: usize> Neighbourhood<D> {
 
     /// Forward neighbour lists of the real particles from one cell scan, so the passes
     /// that follow (moments, gradients, pairs) iterate plain lists, each pair once, in
-    /// ascending order; and each pair chunk's halo. Each build chunk refills its own
-    /// buffer in place, so a rebuild never holds a second copy of the lists; the lists
-    /// are the same for any thread count.
+    /// ascending order; and each pair chunk's halo. The lists are the same for any
+    /// thread count.
     fn build_lists(&mut self) {
         let n = self.n_real;
         let mut lists = std::mem::take(&mut self.lists);
-        let mut ends = std::mem::take(&mut self.list_end);
-        lists.resize_with(n.div_ceil(CHUNK), Vec::new);
-        ends.clear();
-        ends.resize(n, 0);
-        lists
-            .par_iter_mut()
-            .zip(ends.par_chunks_mut(CHUNK))
-            .enumerate()
-            .for_each(|(c, (list, ends))| {
-                list.clear();
-                for (k, end) in ends.iter_mut().enumerate() {
-                    let i = c * CHUNK + k;
-                    let before = list.len();
-                    self.scan_neighbours(i, |j, _, _, _| {
-                        if j > i {
-                            list.push(j as u32);
-                        }
-                    });
-                    // Ascending j: the pair order (and so every sum) then depends on the
-                    // set of neighbours alone, not on the cells that found them.
-                    list[before..].sort_unstable();
-                    *end = list.len() as u32;
+        lists.rebuild(n, |i, out| {
+            self.scan_neighbours(i, |j, _, _, _| {
+                if j > i {
+                    out.push(j as u32);
                 }
-                // A buffer that grew by doubling holds up to twice its list.
-                if list.capacity() > list.len() + list.len() / 4 {
-                    list.shrink_to(list.len() + list.len() / 8);
-                }
-            });
+            })
+        });
         self.lists = lists;
-        self.list_end = ends;
         self.pair_chunk = pair_chunk(n);
         let size = self.pair_chunk;
         self.halo.clear();
         self.halo.resize(n.div_ceil(size), Vec::new());
         for i in 0..n {
             // The farthest real neighbour: ghosts (j >= n) sort after every real one.
-            let list = self.forward_list(i);
-            let far = list
-                .iter()
-                .rev()
-                .map(|&j| j as usize)
-                .find(|&j| j < n)
-                .unwrap_or(i);
+            let far = self.lists.farthest_below(i, n);
             for halo in &mut self.halo[i / size + 1..=far / size] {
                 halo.push(i as u32);
             }
         }
-    }
-
-    /// The forward neighbour list of real particle i (point indices j > i, ascending;
-    /// ghosts last), within the reach of the last full build.
-    #[inline]
-    fn forward_list(&self, i: usize) -> &[u32] {
-        let start = if i.is_multiple_of(CHUNK) {
-            0
-        } else {
-            self.list_end[i - 1] as usize
-        };
-        &self.lists[i / CHUNK][start..self.list_end[i] as usize]
     }
 
     /// The view of a ghost: its source's, mirrored through its wall.
@@ -569,8 +525,7 @@ impl<const D: usize> Neighbourhood<D> {
         mut f: impl FnMut(usize, Vector<D>, f64, f64),
     ) {
         let pi = &self.points[i];
-        for &j in self.forward_list(i) {
-            let j = j as usize;
+        self.lists.for_each(i, |j| {
             let pj = &self.points[j];
             let dx = self.grid.displacement(&pi.x, &pj.x);
             let h = 0.5 * (pi.d + pj.d);
@@ -579,7 +534,7 @@ impl<const D: usize> Neighbourhood<D> {
             if r2 < support * support {
                 f(j, dx, r2.sqrt(), h);
             }
-        }
+        });
     }
 
     /// Visit every pair that touches the real particles first..end (one pair chunk,
@@ -654,7 +609,9 @@ impl<const D: usize> Neighbourhood<D> {
     pub fn compute_gradients(&mut self) {
         let n = self.n_real;
         let mut grads = std::mem::take(&mut self.gradients);
-        grads.clear();
+        // Sized as the points' buffer (room for some more ghosts): resizing an
+        // emptied buffer a few items past its capacity would double it.
+        clear_to_fit(&mut grads, self.points.capacity());
         grads.resize(self.points.len(), Gradient::default());
         self.in_pair_chunks(&mut grads[..n], |first, chunk| {
             self.chunk_gradients(first, chunk)
@@ -675,7 +632,7 @@ impl<const D: usize> Neighbourhood<D> {
     pub fn compute_normalisers(&mut self) {
         let n = self.n_real;
         let mut normalisers = std::mem::take(&mut self.normalisers);
-        normalisers.clear();
+        clear_to_fit(&mut normalisers, self.points.capacity());
         normalisers.resize(self.points.len(), Symmetric::default());
         self.in_pair_chunks(&mut normalisers[..n], |first, out| {
             let mut acc = vec![Normaliser::<D>::default(); out.len()];
@@ -745,9 +702,7 @@ impl<const D: usize> Neighbourhood<D> {
             ("cell grid", self.grid.bytes()),
             (
                 "neighbour lists",
-                4 * self.lists.iter().map(Vec::capacity).sum::<usize>()
-                    + 4 * self.list_end.capacity()
-                    + 4 * self.halo.iter().map(Vec::capacity).sum::<usize>(),
+                self.lists.bytes() + 4 * self.halo.iter().map(Vec::capacity).sum::<usize>(),
             ),
             (
                 "normalisers",
