@@ -2,15 +2,15 @@
 //! whose key they share (a sweep over v0 computes one geometry and one relaxation), and
 //! a summary of the analysis results over the swept parameters, as CSV and NetCDF,
 //! read from the runs' analysis outputs (so `figures` redraws it from the cache,
-//! computing nothing).
+//! computing nothing). A run whose computation broke down is a row too, which says
+//! where and why.
 
 use crate::config::experiment::{Experiment, plain};
-use crate::engine::runner::{EngineError, RunOptions, StageReport};
-use crate::engine::store::{Store, read_manifest};
+use crate::engine::stage::Breakdown;
+use crate::engine::store::read_manifest;
 use crate::io::nc::{dimension_lengths, global_attributes};
 use crate::io::results::{Column, write_results};
 use crate::io::schema::VarSpec;
-use crate::stages::registry;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -35,6 +35,36 @@ pub struct RunFiles {
     pub analysis: PathBuf,
 }
 
+/// How one run of a study ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunResult {
+    /// Through analysis: the files its row reads.
+    Done(RunFiles),
+    /// A stage broke down (or had broken down before: the cache's failure record).
+    Failed {
+        /// The stage.
+        stage: String,
+        /// Where and why.
+        breakdown: Breakdown,
+    },
+}
+
+impl RunResult {
+    /// What a summary row says of a failed run ("" for one that finished).
+    pub fn failure(&self) -> String {
+        match self {
+            Self::Done(_) => String::new(),
+            Self::Failed { stage, breakdown } => describe_breakdown(stage, breakdown),
+        }
+    }
+}
+
+/// "impact (eos_limit): step 975, t = ..., particle 127 (gold): ..." for a summary or
+/// a log (the breakdown's message names the step, time and particle).
+pub fn describe_breakdown(stage: &str, b: &Breakdown) -> String {
+    format!("{stage} ({}): {}", b.kind, b.message)
+}
+
 /// One row of a summary.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
@@ -43,8 +73,10 @@ pub struct Row {
     /// The swept values, as written in the experiment, one per parameter of the
     /// summary ("" where this run's case does not sweep it).
     pub values: Vec<String>,
-    /// The analysis artifact the numbers come from.
+    /// The analysis artifact the numbers come from (empty for a failed run).
     pub analysis: PathBuf,
+    /// Where and why the run broke down ("" if it did not; then it has no numbers).
+    pub failure: String,
     /// (column, value): relaxation lengths, then [`COMPARED`], then the cost
     /// ([`COST`]), then every other numeric result of the analysis.
     pub numbers: Vec<(String, f64)>,
@@ -69,35 +101,26 @@ pub struct Summary {
     pub rows: Vec<Row>,
 }
 
-/// Run every run of `exp`; the reports of each, in order.
-pub fn run(
-    exp: &Experiment,
-    store: &Store,
-    options: &RunOptions,
-    mut progress: impl FnMut(&str),
-) -> Result<Vec<Vec<StageReport>>, EngineError> {
-    let mut all = vec![];
-    for (k, r) in exp.runs.iter().enumerate() {
-        let pipeline = registry::pipeline(&r.config).map_err(|e| EngineError {
-            stage: String::new(),
-            message: format!("run {}: {e}", k + 1),
-            breakdown: None,
-        })?;
-        progress(&format!(
-            "run {}/{}: {}",
-            k + 1,
-            exp.runs.len(),
-            r.describe()
-        ));
-        all.push(pipeline.run(store, options, &mut progress)?);
-    }
-    Ok(all)
-}
-
 /// The summary of `exp` from the outputs of its runs, in run order.
-pub fn collect(exp: &Experiment, files: &[RunFiles]) -> Result<Summary, String> {
+pub fn collect(exp: &Experiment, results: &[RunResult]) -> Result<Summary, String> {
     let mut rows = vec![];
-    for (r, f) in exp.runs.iter().zip(files) {
+    for (r, result) in exp.runs.iter().zip(results) {
+        let case = exp.cases[r.case].name.clone();
+        let values = exp
+            .parameters
+            .iter()
+            .map(|p| r.value(p).map(plain).unwrap_or_default())
+            .collect();
+        let RunResult::Done(f) = result else {
+            rows.push(Row {
+                case,
+                values,
+                analysis: PathBuf::new(),
+                failure: result.failure(),
+                numbers: vec![],
+            });
+            continue;
+        };
         let attributes = global_attributes(&f.analysis)?;
         let number = |name: &str| {
             attributes
@@ -147,13 +170,10 @@ pub fn collect(exp: &Experiment, files: &[RunFiles]) -> Result<Summary, String> 
             }
         }
         rows.push(Row {
-            case: exp.cases[r.case].name.clone(),
-            values: exp
-                .parameters
-                .iter()
-                .map(|p| r.value(p).map(plain).unwrap_or_default())
-                .collect(),
+            case,
+            values,
             analysis: f.analysis.clone(),
+            failure: String::new(),
             numbers,
         });
     }
@@ -207,7 +227,18 @@ impl Summary {
             .collect()
     }
 
-    /// The summary as CSV: the swept parameters, the numbers, the analysis file.
+    /// The failed runs, as "run k: why" (k from 1).
+    pub fn failures(&self) -> Vec<String> {
+        self.rows
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| !r.failure.is_empty())
+            .map(|(k, r)| format!("run {}: {}", k + 1, r.failure))
+            .collect()
+    }
+
+    /// The summary as CSV: the swept parameters, the numbers, the analysis file, and
+    /// for a failed run (its numbers empty) where and why it broke down.
     pub fn csv(&self) -> String {
         let columns = self.columns();
         let mut out = String::new();
@@ -217,7 +248,7 @@ impl Summary {
             .chain(&self.parameters)
             .chain(&columns)
             .map(String::as_str)
-            .chain(["analysis"])
+            .chain(["analysis", "failure"])
             .collect();
         let _ = writeln!(out, "{}", header.join(","));
         let values: Vec<Vec<f64>> = columns.iter().map(|c| self.column(c)).collect();
@@ -233,6 +264,7 @@ impl Summary {
                 }
             }));
             cells.push(r.analysis.display().to_string());
+            cells.push(csv_text(&r.failure));
             let _ = writeln!(out, "{}", cells.join(","));
         }
         out
@@ -275,16 +307,31 @@ impl Summary {
             })
             .collect();
         let experiment = experiment.display().to_string();
+        let failures = self.failures().join("; ");
+        let mut attributes = vec![
+            ("experiment", experiment.as_str()),
+            ("stage", "study summary"),
+        ];
+        if !failures.is_empty() {
+            attributes.push(("failed_runs", failures.as_str()));
+        }
         write_results(
             &dir.join("summary.nc"),
             &[("run", self.rows.len())],
-            &[
-                ("experiment", experiment.as_str()),
-                ("stage", "study summary"),
-            ],
+            &attributes,
             &[],
             &columns,
         )
+    }
+}
+
+/// A CSV cell holding `text` as is: quoted where it has a comma, a quote or a line
+/// break (a breakdown's message may).
+fn csv_text(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
     }
 }
 

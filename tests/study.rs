@@ -3,6 +3,10 @@
 //! analyses), counted from the manifests in the cache; its summary has one row per run;
 //! `figures` then redraws everything from the cache computing nothing, and names the
 //! stage that is missing once one is removed.
+//!
+//! A run that breaks down does not stop the study: the other runs finish, the failed
+//! one is a row that says where and why, the study exits 1, and a rerun (or
+//! `figures`) reads its failure record back instead of computing it again.
 
 use std::path::Path;
 mod common;
@@ -102,4 +106,85 @@ fn study_shares_stages_and_figures_compute_nothing() {
         err.contains("stage impact") && err.contains("not in the cache"),
         "{err}"
     );
+}
+
+/// Water onto gold in 1D, second order with van Leer at CFL 1.0: at 2000 m/s it runs
+/// through; at 8000 m/s the overshoot drives the first gold particles past gold's EOS
+/// limit (tests/stability.rs measures the same scene as a stability map).
+fn failing_sweep() -> String {
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/stability/water-gold.yaml");
+    format!(
+        "base: {}
+set: {{impact.scheme.order: second, impact.scheme.limiter: van_leer, impact.cfl: 1.0}}
+zip:
+  impact.v0: [8000.0, 2000.0]
+  impact.t_end: [0.8678e-9, 2.721e-9]
+",
+        base.display()
+    )
+}
+
+#[test]
+fn a_run_that_breaks_down_is_a_row_and_the_others_go_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("v.yaml"), failing_sweep()).unwrap();
+    let (code, out, err) = mesoshock(d, &["study", "v.yaml", "--threads", "2"]);
+    assert_eq!(code, 1, "{out}\n{err}");
+    assert!(err.contains("1 of 2 runs broke down"), "{err}");
+    assert!(err.contains("run 1: impact (eos_limit): step"), "{err}");
+    // The failed run came first; the second still ran through analysis.
+    assert_eq!(manifests(d, "impact"), 1);
+    assert_eq!(manifests(d, "analysis"), 1);
+    assert_eq!(count_files(&d.join("artifacts/failures/impact")), 1);
+    let csv = std::fs::read_to_string(d.join("artifacts/studies/v/summary.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 3, "{csv}");
+    assert!(lines[0].ends_with(",analysis,failure"), "{}", lines[0]);
+    // The failed row: its numbers and analysis empty, the reason quoted (it has commas
+    // or not, it is one cell either way).
+    assert!(lines[1].starts_with("8000.0,"), "{}", lines[1]);
+    assert!(
+        lines[1].contains("impact (eos_limit): step"),
+        "{}",
+        lines[1]
+    );
+    assert!(lines[1].contains(",,"), "{}", lines[1]);
+    assert!(
+        lines[2].starts_with("2000.0,") && lines[2].ends_with(','),
+        "{}",
+        lines[2]
+    );
+    let attributes =
+        mesoshock::io::nc::global_attributes(&d.join("artifacts/studies/v/summary.nc")).unwrap();
+    let failed = attributes
+        .iter()
+        .find(|(n, _)| n == "failed_runs")
+        .expect("failed_runs");
+    assert!(
+        failed.1.starts_with("run 1: impact (eos_limit): step"),
+        "{}",
+        failed.1
+    );
+
+    // A rerun reads the record back: nothing is computed, the same summary.
+    let (code, _, err) = mesoshock(d, &["study", "v.yaml", "--threads", "2"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("recorded failure in impact, not computed again"),
+        "{err}"
+    );
+    assert!(!err.contains("computing"), "{err}");
+    let again = std::fs::read_to_string(d.join("artifacts/studies/v/summary.csv")).unwrap();
+    assert_eq!(again, csv);
+
+    // figures redraws the run that finished and names the one that broke down.
+    let (code, out, err) = mesoshock(d, &["figures", "v.yaml"]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert!(err.contains("run 1/2: impact (eos_limit): step"), "{err}");
+    assert!(!err.contains("computing"), "{err}");
+}
+
+fn count_files(dir: &Path) -> usize {
+    std::fs::read_dir(dir).map_or(0, |d| d.filter_map(|e| e.ok()).count())
 }

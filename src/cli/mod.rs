@@ -10,6 +10,7 @@ mod vtk;
 use crate::config;
 use crate::engine::key::Key;
 use crate::engine::runner::{Outcome, Pipeline, RunOptions};
+use crate::engine::stage::Breakdown;
 use crate::engine::store::{Lookup, Store};
 use crate::stages::registry;
 use clap::{Parser, Subcommand};
@@ -175,6 +176,43 @@ fn cached_output(
             store.root().display()
         )),
     }
+}
+
+/// The first stage of pipeline `p` (keys `keys`) with a failure record in the cache:
+/// its name, the record's path and the breakdown it holds.
+fn recorded_failure(
+    store: &Store,
+    p: &Pipeline,
+    keys: &[Key],
+) -> Option<(String, PathBuf, Breakdown)> {
+    p.stages.iter().zip(keys).find_map(|(s, key)| {
+        store
+            .recorded_failure(s.name(), key)
+            .map(|b| (s.name().to_string(), store.failure_path(s.name(), key), b))
+    })
+}
+
+/// Record that stage `stage` of pipeline `p` broke down, as the result of that run
+/// (a rerun reads it back instead of computing again); the record's path. The
+/// unfinished folder of the stage has served and is removed.
+fn record_breakdown(
+    store: &Store,
+    p: &Pipeline,
+    keys: &[Key],
+    stage: &str,
+    b: &Breakdown,
+) -> Result<PathBuf, Failure> {
+    let i = p
+        .stages
+        .iter()
+        .position(|s| s.name() == stage)
+        .expect("the failed stage is the pipeline's");
+    let key = &keys[i];
+    let path = store
+        .record_failure(stage, key, b)
+        .map_err(|io| failed(format!("recording the failure: {io}")))?;
+    let _ = std::fs::remove_dir_all(store.partial_dir(stage, key));
+    Ok(path)
 }
 
 /// The pipeline a file describes and its stage keys; any fault is bad input.

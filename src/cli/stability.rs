@@ -6,7 +6,10 @@
 //! but for an analysis that fails where the exact state of the scene does not exist
 //! (past an EOS's limit): that run is recorded as `unanalysed`.
 
-use super::{Failure, cached_output, failed, pipeline_of, study::study_dir};
+use super::{
+    Failure, cached_output, failed, pipeline_of, record_breakdown, recorded_failure,
+    study::study_dir,
+};
 use crate::config::experiment::{Experiment, Stability};
 use crate::engine::runner::RunOptions;
 use crate::engine::store::Store;
@@ -26,12 +29,7 @@ pub fn entries(
     for (k, r) in exp.runs.iter().enumerate() {
         let (p, keys) = pipeline_of(&r.config)?;
         let what = format!("run {}/{}: {}", k + 1, exp.runs.len(), r.describe());
-        let recorded = p.stages.iter().zip(&keys).find_map(|(s, key)| {
-            store
-                .recorded_failure(s.name(), key)
-                .map(|b| (s.name().to_string(), store.failure_path(s.name(), key), b))
-        });
-        let (outcome, source) = match recorded {
+        let (outcome, source) = match recorded_failure(store, &p, &keys) {
             Some((stage, path, b)) => {
                 eprintln!("{what}: recorded failure in {stage} ({})", b.kind);
                 (Outcome::failed(&stage, &b), path)
@@ -66,17 +64,7 @@ pub fn entries(
                                 message: format!("{what}: {e}"),
                             });
                         };
-                        let i = p
-                            .stages
-                            .iter()
-                            .position(|s| s.name() == e.stage)
-                            .expect("the failed stage is the pipeline's");
-                        let key = &keys[i];
-                        let path = store
-                            .record_failure(&e.stage, key, b)
-                            .map_err(|io| failed(format!("recording the failure: {io}")))?;
-                        // The record is the result: the unfinished folder has served.
-                        let _ = std::fs::remove_dir_all(store.partial_dir(&e.stage, key));
+                        let path = record_breakdown(store, &p, &keys, &e.stage, b)?;
                         eprintln!("{what}: {} failed ({}): {}", e.stage, b.kind, b.message);
                         (Outcome::failed(&e.stage, b), path)
                     }

@@ -1,16 +1,27 @@
 //! `study` and `figures`: run an experiment's sweep through the cache and write its
 //! summary and plots; redraw a pipeline's or an experiment's figures from the cache.
+//!
+//! A run whose computation breaks down (the physics: an EOS limit, a NaN, a particle
+//! through a wall) does not stop the study: it is recorded in the cache (under
+//! failures/<stage>/<key>.json, which a rerun reads back instead of computing it
+//! again), its summary row says where and why, the other runs go on, and the study
+//! exits 1 once everything else is written. Bad input stops it before anything runs
+//! (exit 2), and any other failure (a disk, a corrupt artifact) at once (exit 1).
 
-use super::{Failure, bad, cached_output, failed, open_store, pipeline_of, pool};
+use super::{
+    Failure, bad, cached_output, failed, open_store, pipeline_of, pool, record_breakdown,
+    recorded_failure,
+};
 use crate::config::experiment::{Experiment, is_experiment, load_experiment};
 use crate::config::{self, PipelineConfig};
 use crate::convergence;
 use crate::engine::key::Key;
-use crate::engine::runner::{RunOptions, StageReport};
+use crate::engine::runner::{Pipeline, RunOptions, StageReport};
+use crate::engine::stage::Breakdown;
 use crate::engine::store::Store;
 use crate::report::{Sources, convergence_figures, pipeline_figures, study_figures};
 use crate::stages::registry;
-use crate::study::{self, RunFiles};
+use crate::study::{self, RunFiles, RunResult, describe_breakdown};
 use std::path::{Path, PathBuf};
 
 /// Where a study's summary and plots go: <artifacts>/studies/<experiment file stem>/.
@@ -51,22 +62,87 @@ pub fn run_study(
     if let Some(st) = &exp.stability {
         return super::stability::run(&exp, st, &store, &options);
     }
-    let reports =
-        study::run(&exp, &store, &options, |line| eprintln!("{line}")).map_err(|e| Failure {
-            code: if e.stage.is_empty() { 2 } else { 1 },
-            message: e.to_string(),
+    // Every run's pipeline first: bad input stops the study before anything runs.
+    let pipelines = exp
+        .runs
+        .iter()
+        .map(|r| pipeline_of(&r.config))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut results = vec![];
+    for (k, (r, (p, keys))) in exp.runs.iter().zip(&pipelines).enumerate() {
+        let what = format!("run {}/{}: {}", k + 1, exp.runs.len(), r.describe());
+        eprintln!("{what}");
+        let ran = run_one(p, keys, &store, &options).map_err(|f| Failure {
+            message: format!("{what}: {}", f.message),
+            ..f
         })?;
-    let mut files = vec![];
-    for (r, reports) in exp.runs.iter().zip(&reports) {
-        let outputs = Outputs::of(reports);
-        draw(&r.config, &outputs, &store).map_err(failed)?;
-        files.push(outputs.files());
+        results.push(match ran {
+            Ran::Done(outputs) => {
+                draw(&r.config, &outputs, &store).map_err(failed)?;
+                RunResult::Done(outputs.files())
+            }
+            Ran::Failed(stage, breakdown) => {
+                eprintln!("{what}: {}", describe_breakdown(&stage, &breakdown));
+                RunResult::Failed { stage, breakdown }
+            }
+        });
     }
-    write_study(&exp, &files, &store).map_err(failed)
+    let summary = write_study(&exp, &results, &store).map_err(failed)?;
+    let failures = summary.failures();
+    if failures.is_empty() {
+        return Ok(());
+    }
+    Err(failed(format!(
+        "{} of {} runs broke down (recorded in the cache, so a rerun reads them back; the \
+         summary's failure column says why); the summary and the figures hold the rest:\n  {}",
+        failures.len(),
+        exp.runs.len(),
+        failures.join("\n  ")
+    )))
 }
 
-fn write_study(exp: &Experiment, files: &[RunFiles], store: &Store) -> Result<(), String> {
-    let summary = study::collect(exp, files)?;
+/// How one run of a study went.
+enum Ran {
+    /// Through analysis.
+    Done(Outputs),
+    /// Stage `.0` broke down, now or in an earlier run (its failure record).
+    Failed(String, Breakdown),
+}
+
+/// One run of a study: its recorded failure, or its computation through the cache,
+/// a breakdown recorded as its result.
+fn run_one(
+    p: &Pipeline,
+    keys: &[Key],
+    store: &Store,
+    options: &RunOptions,
+) -> Result<Ran, Failure> {
+    if let Some((stage, _, breakdown)) = recorded_failure(store, p, keys) {
+        eprintln!("recorded failure in {stage}, not computed again");
+        return Ok(Ran::Failed(stage, breakdown));
+    }
+    match p.run(store, options, |line| eprintln!("{line}")) {
+        Ok(reports) => Ok(Ran::Done(Outputs::of(&reports))),
+        Err(e) => {
+            let Some(b) = e.breakdown.as_deref() else {
+                return Err(Failure {
+                    code: if e.stage.is_empty() { 2 } else { 1 },
+                    message: e.to_string(),
+                });
+            };
+            record_breakdown(store, p, keys, &e.stage, b)?;
+            Ok(Ran::Failed(e.stage.clone(), b.clone()))
+        }
+    }
+}
+
+/// Write the summary (and plots) of a study from its runs' results; the summary.
+fn write_study(
+    exp: &Experiment,
+    results: &[RunResult],
+    store: &Store,
+) -> Result<study::Summary, String> {
+    let summary = study::collect(exp, results)?;
     let dir = study_dir(store, &exp.file);
     summary.write(&dir, &exp.file)?;
     println!("summary: {}", dir.join("summary.csv").display());
@@ -75,7 +151,7 @@ fn write_study(exp: &Experiment, files: &[RunFiles], store: &Store) -> Result<()
         for stem in study_figures(&summary, &dir)? {
             println!("figure: {}.png", stem.display());
         }
-        return Ok(());
+        return Ok(summary);
     };
     let lines = convergence::lines(exp, &summary);
     convergence::write(&lines, &spec.along, &dir)?;
@@ -84,7 +160,7 @@ fn write_study(exp: &Experiment, files: &[RunFiles], store: &Store) -> Result<()
     for stem in convergence_figures(&lines, &dir)? {
         println!("figure: {}.png", stem.display());
     }
-    Ok(())
+    Ok(summary)
 }
 
 /// The outputs a pipeline's figures are drawn from, and the analysis key that names
@@ -164,13 +240,26 @@ pub fn figures(file: &Path, artifacts: &Path) -> Result<(), Failure> {
         if let Some(st) = &exp.stability {
             return super::stability::redraw(&exp, st, &store);
         }
-        let mut files = vec![];
-        for r in &exp.runs {
+        let mut results = vec![];
+        for (k, r) in exp.runs.iter().enumerate() {
+            // A run that broke down is its failure record.
+            let (p, keys) = pipeline_of(&r.config)?;
+            if let Some((stage, _, breakdown)) = recorded_failure(&store, &p, &keys) {
+                eprintln!(
+                    "run {}/{}: {}",
+                    k + 1,
+                    exp.runs.len(),
+                    describe_breakdown(&stage, &breakdown)
+                );
+                results.push(RunResult::Failed { stage, breakdown });
+                continue;
+            }
             let outputs = Outputs::cached(&r.config, &store).map_err(failed)?;
             draw(&r.config, &outputs, &store).map_err(failed)?;
-            files.push(outputs.files());
+            results.push(RunResult::Done(outputs.files()));
         }
-        write_study(&exp, &files, &store).map_err(failed)
+        write_study(&exp, &results, &store).map_err(failed)?;
+        Ok(())
     } else {
         let c = config::load(file).map_err(|e| bad(e.to_string()))?;
         let outputs = Outputs::cached(&c, &store).map_err(failed)?;
