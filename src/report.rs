@@ -263,27 +263,48 @@ fn slices<const D: usize>(src: &Sources, k: usize, centre: f64, stem: &Path) -> 
 }
 
 /// The study's plot: relaxation length (in D) over the first swept parameter, one line
-/// per threshold; `dir/relaxation_length.{png,svg}`.
+/// per threshold, and per case where the study has several (a case may change more than
+/// the swept value: another material, another scheme); `dir/relaxation_length.{png,svg}`.
 pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let Some(parameter) = summary.parameters.first() else {
         return Ok(vec![]);
     };
-    let x: Vec<f64> = summary
-        .rows
-        .iter()
-        .map(|r| r.values[0].parse().unwrap_or(f64::NAN))
-        .collect();
-    let lines: Vec<Series> = summary
+    let mut cases: Vec<&str> = vec![];
+    for r in &summary.rows {
+        if !cases.contains(&r.case.as_str()) {
+            cases.push(&r.case);
+        }
+    }
+    let several = cases.len() > 1;
+    let mut lines: Vec<Series> = vec![];
+    for c in summary
         .columns()
         .into_iter()
         .filter(|c| c.starts_with("relaxation_length_D_") && !c.ends_with("_is_lower_bound"))
-        .map(|c| {
-            let bounded = summary
-                .column(&format!("{c}_is_lower_bound"))
-                .contains(&1.0);
-            Series {
+    {
+        let y = summary.column(&c);
+        let bound = summary.column(&format!("{c}_is_lower_bound"));
+        for case in &cases {
+            let rows: Vec<usize> = (0..summary.rows.len())
+                .filter(|&k| summary.rows[k].case == *case)
+                .collect();
+            let bounded = rows.iter().any(|&k| bound[k] == 1.0);
+            let x: Vec<f64> = rows
+                .iter()
+                .map(|&k| summary.rows[k].values[0].parse().unwrap_or(f64::NAN))
+                .collect();
+            // A case that does not sweep this parameter has nothing to draw here.
+            if !x.iter().any(|v| v.is_finite()) {
+                continue;
+            }
+            lines.push(Series {
                 label: format!(
-                    "|u_f - u_M| > {} v0{}",
+                    "{}|u_f - u_M| > {} v0{}",
+                    if several {
+                        format!("{case}: ")
+                    } else {
+                        String::new()
+                    },
                     c.trim_start_matches("relaxation_length_D_"),
                     if bounded {
                         " (some runs: lower bound)"
@@ -291,11 +312,11 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
                         ""
                     }
                 ),
-                x: x.clone(),
-                y: summary.column(&c),
-            }
-        })
-        .collect();
+                x,
+                y: rows.iter().map(|&k| y[k]).collect(),
+            });
+        }
+    }
     let stem = dir.join("relaxation_length");
     line_panels_with(
         &stem,
