@@ -100,6 +100,9 @@ fn study_shares_stages_and_figures_compute_nothing() {
         .unwrap()
         .path();
     std::fs::remove_dir_all(&impact).unwrap();
+    let (_, out, _) = mesoshock(d, &["study", "sweep.yaml", "--dry-run"]);
+    assert_eq!(out.matches("): cached").count(), 3, "{out}");
+    assert_eq!(out.matches("): to compute from impact").count(), 1, "{out}");
     let (code, _, err) = mesoshock(d, &["figures", "sweep.yaml"]);
     assert_eq!(code, 1, "{err}");
     assert!(
@@ -129,6 +132,11 @@ fn a_run_that_breaks_down_is_a_row_and_the_others_go_on() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     std::fs::write(d.join("v.yaml"), failing_sweep()).unwrap();
+    // A dry run before anything ran: everything to compute, and no cache folder made.
+    let (code, out, _) = mesoshock(d, &["study", "v.yaml", "--dry-run"]);
+    assert_eq!(code, 0);
+    assert_eq!(out.matches("): to compute").count(), 2, "{out}");
+    assert!(!d.join("artifacts").exists());
     let (code, out, err) = mesoshock(d, &["study", "v.yaml", "--threads", "2"]);
     assert_eq!(code, 1, "{out}\n{err}");
     assert!(err.contains("1 of 2 runs broke down"), "{err}");
@@ -166,6 +174,15 @@ fn a_run_that_breaks_down_is_a_row_and_the_others_go_on() {
         "{}",
         failed.1
     );
+
+    // A dry run now tells the failed run from the cached one.
+    let (_, out, _) = mesoshock(d, &["study", "v.yaml", "--dry-run"]);
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(
+        lines[0].ends_with("): recorded failure in impact (eos_limit)"),
+        "{out}"
+    );
+    assert!(lines[1].ends_with("): cached"), "{out}");
 
     // A rerun reads the record back: nothing is computed, the same summary.
     let (code, _, err) = mesoshock(d, &["study", "v.yaml", "--threads", "2"]);

@@ -18,7 +18,7 @@ use crate::convergence;
 use crate::engine::key::Key;
 use crate::engine::runner::{Pipeline, RunOptions, StageReport};
 use crate::engine::stage::Breakdown;
-use crate::engine::store::Store;
+use crate::engine::store::{Lookup, Store};
 use crate::report::{Sources, convergence_figures, pipeline_figures, study_figures};
 use crate::stages::registry;
 use crate::study::{self, RunFiles, RunResult, describe_breakdown};
@@ -42,10 +42,18 @@ pub fn run_study(
 ) -> Result<(), Failure> {
     let exp = load_experiment(experiment).map_err(|e| bad(e.to_string()))?;
     if dry_run {
+        // A cache folder that does not exist yet holds nothing: do not create it.
+        let store = artifacts
+            .is_dir()
+            .then(|| open_store(artifacts))
+            .transpose()?;
         for (k, r) in exp.runs.iter().enumerate() {
-            let (_, keys) = pipeline_of(&r.config)?;
+            let (p, keys) = pipeline_of(&r.config)?;
+            let state = store
+                .as_ref()
+                .map_or_else(|| "to compute".to_string(), |s| run_state(s, &p, &keys));
             println!(
-                "run {}: {} (analysis {})",
+                "run {}: {} (analysis {}): {state}",
                 k + 1,
                 r.describe(),
                 keys.last().map(|k| k.0.as_str()).unwrap_or("")
@@ -99,6 +107,24 @@ pub fn run_study(
         exp.runs.len(),
         failures.join("\n  ")
     )))
+}
+
+/// Where a run of a study stands in the cache, for `study --dry-run`: "cached" (its
+/// analysis is), "recorded failure in STAGE", or "to compute from STAGE" (the first
+/// stage the cache lacks; a corrupt artifact counts as lacking).
+fn run_state(store: &Store, p: &Pipeline, keys: &[Key]) -> String {
+    if let Some((stage, _, b)) = recorded_failure(store, p, keys) {
+        return format!("recorded failure in {stage} ({})", b.kind);
+    }
+    let missing = p
+        .stages
+        .iter()
+        .zip(keys)
+        .find(|(s, key)| !matches!(store.lookup(s.name(), key), Lookup::Valid(_)));
+    match missing {
+        None => "cached".into(),
+        Some((s, _)) => format!("to compute from {}", s.name()),
+    }
 }
 
 /// How one run of a study went.
