@@ -188,6 +188,8 @@ pub struct Neighbourhood<const D: usize> {
     lists: ForwardLists,
     /// Particles per pair chunk ([`pair_chunk`]).
     pub pair_chunk: usize,
+    /// How far ahead (j - i) the farthest real neighbour in any forward list lies.
+    reach_ahead: usize,
     /// Per pair chunk, ascending: the particles of earlier chunks whose forward lists
     /// may reach into it (its halo).
     halo: Vec<Vec<u32>>,
@@ -482,9 +484,11 @@ impl<const D: usize> Neighbourhood<D> {
         let size = self.pair_chunk;
         self.halo.clear();
         self.halo.resize(n.div_ceil(size), Vec::new());
+        self.reach_ahead = 0;
         for i in 0..n {
             // The farthest real neighbour: ghosts (j >= n) sort after every real one.
             let far = self.lists.farthest_below(i, n);
+            self.reach_ahead = self.reach_ahead.max(far - i);
             for halo in &mut self.halo[i / size + 1..=far / size] {
                 halo.push(i as u32);
             }
@@ -550,19 +554,42 @@ impl<const D: usize> Neighbourhood<D> {
         end: usize,
         mut f: impl FnMut(usize, usize, Vector<D>, f64, f64, Ends),
     ) {
+        self.for_each_chunk_pair_closing(
+            first,
+            end,
+            &mut (),
+            |_, i, j, dx, r, h, ends| f(i, j, dx, r, h, ends),
+            |_, _| {},
+        );
+    }
+
+    /// [`Self::for_each_chunk_pair`], with `done(state, i)` called after the last pair
+    /// of each particle i of the chunk, in ascending i: every pair touching i has then
+    /// been visited (pairs reach i only from the lists of earlier particles, the halo's
+    /// first, and from its own). `state` is what both closures update.
+    #[inline]
+    pub fn for_each_chunk_pair_closing<S>(
+        &self,
+        first: usize,
+        end: usize,
+        state: &mut S,
+        mut f: impl FnMut(&mut S, usize, usize, Vector<D>, f64, f64, Ends),
+        mut done: impl FnMut(&mut S, usize),
+    ) {
         for &i in &self.halo[first / self.pair_chunk] {
             let i = i as usize;
             self.for_each_forward_neighbour(i, |j, dx, r, h| {
                 if j >= first && j < end {
-                    f(i, j, dx, r, h, Ends::High);
+                    f(state, i, j, dx, r, h, Ends::High);
                 }
             });
         }
         for i in first..end {
             self.for_each_forward_neighbour(i, |j, dx, r, h| {
                 let ends = if j < end { Ends::Both } else { Ends::Low };
-                f(i, j, dx, r, h, ends);
+                f(state, i, j, dx, r, h, ends);
             });
+            done(state, i);
         }
     }
 
@@ -634,22 +661,33 @@ impl<const D: usize> Neighbourhood<D> {
         let mut normalisers = std::mem::take(&mut self.normalisers);
         clear_to_fit(&mut normalisers, self.points.capacity());
         normalisers.resize(self.points.len(), Symmetric::default());
+        // The open moments live in a ring of slots (`ring_slots`).
         self.in_pair_chunks(&mut normalisers[..n], |first, out| {
-            let mut acc = vec![Normaliser::<D>::default(); out.len()];
-            self.for_each_chunk_pair(first, first + out.len(), |i, j, dx, r, h, ends| {
-                // n (x) n is the same from both ends; each end weighs the other's volume.
-                let n = dx / r;
-                let w = -WendlandC2::<D>::dw_dr(r, h) * r;
-                if ends.low() {
-                    acc[i - first].add(&n, w * self.points[j].vol);
-                }
-                if ends.high() {
-                    acc[j - first].add(&n, w * self.points[i].vol);
-                }
-            });
-            for (o, a) in out.iter_mut().zip(&acc) {
-                *o = a.finish();
-            }
+            let slots = self.ring_slots(out.len());
+            let mask = slots - 1;
+            let mut acc = vec![Normaliser::<D>::default(); slots];
+            self.for_each_chunk_pair_closing(
+                first,
+                first + out.len(),
+                &mut acc,
+                |acc, i, j, dx, r, h, ends| {
+                    // n (x) n is the same from both ends; each end weighs the other's
+                    // volume.
+                    let n = dx / r;
+                    let w = -WendlandC2::<D>::dw_dr(r, h) * r;
+                    if ends.low() {
+                        acc[(i - first) & mask].add(&n, w * self.points[j].vol);
+                    }
+                    if ends.high() {
+                        acc[(j - first) & mask].add(&n, w * self.points[i].vol);
+                    }
+                },
+                |acc, i| {
+                    let slot = &mut acc[(i - first) & mask];
+                    out[i - first] = slot.finish();
+                    *slot = Normaliser::default();
+                },
+            );
         });
         for (k, ghost) in self.ghosts.iter().enumerate() {
             let plane = self.ghost_plane(n + k);
@@ -662,28 +700,51 @@ impl<const D: usize> Neighbourhood<D> {
     /// The corrected gradients of the particles first..first + out.len(), from one
     /// visit of each pair: grad_j W_ji = -grad_i W_ij and x_i - x_j = -dx, so both ends'
     /// terms come from one kernel evaluation.
+    /// The open sums live in a ring of slots, as the normalisers' do
+    /// ([`Self::ring_slots`]).
     fn chunk_gradients(&self, first: usize, out: &mut [Gradient<D>]) {
-        let mut acc = vec![GradientSums::<D>::default(); out.len()];
-        self.for_each_chunk_pair(first, first + out.len(), |i, j, dx, r, h, ends| {
-            let (pi, pj) = (&self.points[i], &self.points[j]);
-            // grad_i W_ij = W' (x_i - x_j) / r.
-            let grad_w = -dx * (WendlandC2::<D>::dw_dr(r, h) / r);
-            if ends.low() {
-                acc[i - first].add(&dx, &(grad_w * pj.vol), pj.p - pi.p, &(pj.v - pi.v));
-            }
-            if ends.high() {
-                acc[j - first].add(&dx, &(grad_w * pi.vol), pj.p - pi.p, &(pj.v - pi.v));
-            }
-        });
-        for (o, a) in out.iter_mut().zip(&acc) {
-            *o = match a.m.try_inverse() {
-                Some(minv) if minv.iter().all(|c| c.is_finite()) => Gradient {
-                    p: minv.transpose() * a.p,
-                    v: a.v * minv,
-                },
-                _ => Gradient::default(),
-            };
-        }
+        let slots = self.ring_slots(out.len());
+        let mask = slots - 1;
+        let mut acc = vec![GradientSums::<D>::default(); slots];
+        self.for_each_chunk_pair_closing(
+            first,
+            first + out.len(),
+            &mut acc,
+            |acc, i, j, dx, r, h, ends| {
+                let (pi, pj) = (&self.points[i], &self.points[j]);
+                // grad_i W_ij = W' (x_i - x_j) / r.
+                let grad_w = -dx * (WendlandC2::<D>::dw_dr(r, h) / r);
+                let (dp, dv) = (pj.p - pi.p, pj.v - pi.v);
+                if ends.low() {
+                    acc[(i - first) & mask].add(&dx, &(grad_w * pj.vol), dp, &dv);
+                }
+                if ends.high() {
+                    acc[(j - first) & mask].add(&dx, &(grad_w * pi.vol), dp, &dv);
+                }
+            },
+            |acc, i| {
+                let a = std::mem::take(&mut acc[(i - first) & mask]);
+                out[i - first] = match a.m.try_inverse() {
+                    Some(minv) if minv.iter().all(|c| c.is_finite()) => Gradient {
+                        p: minv.transpose() * a.p,
+                        v: a.v * minv,
+                    },
+                    _ => Gradient::default(),
+                };
+            },
+        );
+    }
+
+    /// Slots of the ring that holds the open per-particle sums of a pair chunk of
+    /// `len` particles: a particle's sums are complete once its own forward list is
+    /// visited ([`Self::for_each_chunk_pair_closing`]), and no pair reaches more than
+    /// `reach_ahead` particles ahead, so a power of two past that reach holds every
+    /// open one: a fixed few MB a thread instead of a slot for every particle of the
+    /// chunk. The sums are added in the same order either way.
+    fn ring_slots(&self, len: usize) -> usize {
+        (self.reach_ahead + 1)
+            .next_power_of_two()
+            .min(len.next_power_of_two())
     }
 
     /// Bytes held by this evaluation's scratch, by part (for the benchmark's
