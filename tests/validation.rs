@@ -150,6 +150,12 @@ fn water_onto_gold() {
         ("mixture_velocity", 0.01),
         ("mixture_density", 0.01),
         ("mixture_shock_speed", 0.03),
+        // The plateau checked against conservation (stages::layers): the density of
+        // the lattice layers it holds, as tight as the particles' own (-0.03 %), and
+        // the momentum jump with the measured shock speed, whose 3 % on 537 m/s is
+        // 0.6 % of the speed relative to the gold ahead, 2537 m/s (+0.03 %).
+        ("mixture_density_from_spacing", 0.01),
+        ("mixture_pressure_from_jump", 0.02),
     ] {
         agrees(&a, name, tolerance);
     }

@@ -17,7 +17,9 @@
 //! [`super::slab`]), against which the particles' L1 errors are reported too
 //! ([`super::profile_error`]).
 
+use super::geometry::lattice_shape;
 use super::inclusions::{CentreIndex, Membership, shape};
+use super::layers::Layers;
 use super::profile_error::{ProfileErrors, l1_errors};
 use super::scene::{self, SceneKind};
 use super::slab::SlabExact;
@@ -509,6 +511,29 @@ impl AnalysisStage {
                 plateau(x, set.field(name, k), lo, hi)
             })
         };
+        // Two checks of the plateau behind the zone against conservation, independent of
+        // the particles' own densities: the density of the initial lattice layers it
+        // holds (their mass over the volume they span, stages::layers), and the pressure
+        // the momentum jump across the (steady) transmitted wave gives for the measured
+        // shock speed and velocities, P_b = P_a + rho_a (U - u_a) (u_b - u_a).
+        let density_from_spacing = match zone_behind {
+            Some((k, lo, hi)) => {
+                let (spacing, _, ny) = lattice_shape(&c.geometry);
+                let area = (ny as f64 * spacing).powi(D as i32 - 1);
+                let along_x = |s: &State<D>| s.particles.x.iter().map(|p| p[0]).collect();
+                let x0: Vec<f64> = along_x(initial);
+                let x: Vec<f64> = along_x(&snapshot(k)?);
+                let origin = -c.geometry.fluid_length;
+                Layers::new(&x0, &x, &initial.particles.m, origin, spacing, area).density(lo, hi)
+            }
+            None => f64::NAN,
+        };
+        let ahead = |name: &str| mixture_plateau(name, zone_ahead);
+        let u_ahead = ahead("velocity_x_mixture");
+        let pressure_from_jump = ahead("pressure_mixture")
+            + ahead("density_mixture")
+                * (mixture_speed - u_ahead)
+                * (mixture_plateau("velocity_x_mixture", zone_behind) - u_ahead);
         let units = Units::of(c)?;
         let (p_scale, p_unit) = units.pressure();
         let mut comparisons = column::fluid_comparisons(
@@ -567,6 +592,20 @@ impl AnalysisStage {
                 scale: 1.0,
                 simulated: mixture_plateau("density_mixture", zone_behind),
                 exact: waves.mixture_density,
+            },
+            Comparison {
+                name: "mixture_density_from_spacing",
+                label: "  the same from the lattice layers' spacing (kg/m3)".into(),
+                scale: 1.0,
+                simulated: density_from_spacing,
+                exact: waves.mixture_density,
+            },
+            Comparison {
+                name: "mixture_pressure_from_jump",
+                label: format!("  pressure from the measured shock speed and velocity ({p_unit})"),
+                scale: p_scale,
+                simulated: pressure_from_jump,
+                exact: waves.mixture_pressure,
             },
         ]);
         if !slab {
@@ -875,7 +914,9 @@ impl Stage for AnalysisStage {
         //    (fluid_pressure_oscillation) in suspensions, slabs and columns; the
         //    reflection bound leaves out a phase at the other phase's shock pressure
         //    where that is beyond its EOS (it used to fail the analysis).
-        5
+        // 6: the plateau behind the zone checked against conservation: its density from
+        //    the lattice layers' spacing, its pressure from the measured jump.
+        6
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");
