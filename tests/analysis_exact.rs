@@ -70,3 +70,38 @@ fn analysis_of_a_1d_run_matches_the_hugoniot_in_the_water() {
         );
     }
 }
+
+/// Gold layers at phi = 0.1 in water, 1D: the wave through the layers runs ahead of the
+/// equilibrium-mixture shock, so its leading edge meets the right wall before the
+/// Hugoniots' time (measured: 1.80 ns against 2.20 ns). The analysis must take the wall's
+/// reflection from the earlier moment and flag every snapshot from then on.
+const LAYERS_TO_THE_WALL: &str = "
+geometry: {dims: 1, diameter: 1.0e-6, particles_per_diameter: 20, fluid_length: 4.0e-6,
+           suspension_length: 6.0e-6, cross_section: 1.0e-6, phi: 0.1, seed: 3}
+impact: {v0: 2000.0, t_end: 2.2e-9, snapshots: [1.0e-9, 1.4e-9, 1.8e-9, 2.0e-9, 2.2e-9]}
+";
+
+#[test]
+fn a_wave_that_outruns_the_hugoniot_flags_results_from_when_it_meets_the_right_wall() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = config::parse(LAYERS_TO_THE_WALL, Path::new("scene.yaml")).unwrap();
+    let pipeline = registry::pipeline(&cfg).unwrap();
+    let store = Store::open(&dir.path().join("artifacts")).unwrap();
+    let options = RunOptions {
+        threads: 1,
+        ..RunOptions::default()
+    };
+    let reports = pipeline.run(&store, &options, |_| {}).unwrap();
+    let analysis = &reports.last().unwrap().output;
+    let number = |name: &str| read_number(analysis, name).unwrap();
+    let (hugoniot, reached) = (number("right_wall_time"), number("right_wall_reached_time"));
+    println!("right wall: Hugoniots {hugoniot:.4e} s, leading edge {reached:.4e} s");
+    assert!(number("contact_time") < reached && reached < 0.9 * hugoniot);
+    let t = read_column(analysis, "snapshot_time").unwrap();
+    let flagged = read_column(analysis, "after_reflection").unwrap();
+    for (t, flagged) in t.iter().zip(&flagged) {
+        if *t >= reached {
+            assert_eq!(*flagged, 1.0, "t = {t}: not flagged");
+        }
+    }
+}

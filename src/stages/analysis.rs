@@ -318,6 +318,18 @@ fn front_at(waves: &Waves, x: &[f64], u: &[f64], t: f64) -> f64 {
     front_position(x, u, 0.5 * (behind - waves.v0)).unwrap_or(f64::NAN)
 }
 
+/// The leading edge of the mixture velocity profile `u` at time `t`: where it first
+/// departs from the state ahead (-v0) by 1 % of the jump to the state behind (as in
+/// [`front_at`]); the state ahead is uniform to round-off, so 1 % is well clear of it.
+fn leading_edge(waves: &Waves, x: &[f64], u: &[f64], t: f64) -> f64 {
+    let behind = if t > waves.contact_time {
+        waves.mixture_velocity
+    } else {
+        0.0
+    };
+    front_position(x, u, -waves.v0 + 0.01 * (behind + waves.v0)).unwrap_or(f64::NAN)
+}
+
 impl AnalysisStage {
     /// The analysis of profiles `set` and particle snapshots (via `snapshot`), with the
     /// initial lattice `initial`, the inclusion centres and the realised phi.
@@ -343,6 +355,27 @@ impl AnalysisStage {
         let shapes0: Vec<_> = (0..centres.len())
             .map(|k| membership.moments(initial, k).map(|m| m.1))
             .collect();
+        // The right wall: the Hugoniots give when the equilibrium shock meets it, but the
+        // leading edge of a transmitted wave can run ahead of that (at low phi the water
+        // between the spheres carries it faster), so the profiles say too: from the
+        // first record whose leading edge has come within the margin of the wall, every
+        // result is taken to feel the wall.
+        let leading_edge_near_wall = |profiles: &ProfileSet, k: usize| {
+            let t = profiles.times[k];
+            let u = profiles.field("velocity_x_mixture", k);
+            let edge = leading_edge(&waves, &profiles.x, u, t);
+            edge >= c.geometry.suspension_length - v0 * t - margin
+        };
+        let wall_reached_at = (0..dense.times.len())
+            .filter(|&k| leading_edge_near_wall(dense, k))
+            .map(|k| dense.times[k])
+            .chain(
+                (0..set.times.len())
+                    .filter(|&k| leading_edge_near_wall(set, k))
+                    .map(|k| set.times[k]),
+            )
+            .fold(waves.right_wall_time, f64::min);
+        let reflected = |t: f64, behind: f64| t >= wall_reached_at || waves.reflected(t, behind);
         let mut snapshots = Vec::new();
         for (k, &t) in set.times.iter().enumerate() {
             let in_suspension = t > waves.contact_time;
@@ -394,7 +427,7 @@ impl AnalysisStage {
             } else {
                 result.zone() * d + margin
             };
-            result.reflected = waves.reflected(t, reach);
+            result.reflected = reflected(t, reach);
             snapshots.push(result);
         }
         // The front's trajectory over the dense series; the speeds are fitted to it
@@ -419,7 +452,7 @@ impl AnalysisStage {
                 t > waves.contact_time
                     && f.is_finite()
                     && f > waves.contact_position(t) + 2.0 * margin
-                    && !waves.reflected(t, margin)
+                    && !reflected(t, margin)
             })
             .map(|&(t, f, _)| (t, f))
             .collect();
@@ -654,6 +687,7 @@ impl AnalysisStage {
             events: vec![
                 ("contact_time", waves.contact_time),
                 ("right_wall_time", waves.right_wall_time),
+                ("right_wall_reached_time", wall_reached_at),
             ],
             summary: format!(
                 "the shock reaches {medium} at {} and the right wall at {} (Hugoniots)",
@@ -915,7 +949,9 @@ impl Stage for AnalysisStage {
         //    reflection bound leaves out a phase at the other phase's shock pressure
         //    where that is beyond its EOS (it used to fail the analysis).
         // 6: the plateau behind the zone checked against conservation: its density from
-        //    the lattice layers' spacing, its pressure from the measured jump.
+        //    the lattice layers' spacing, its pressure from the measured jump; results
+        //    are flagged from the first record whose wave's leading edge reaches the
+        //    right wall (right_wall_reached_time), not only from the Hugoniots' time.
         6
     }
     fn params(&self) -> serde_yaml::Value {
