@@ -545,12 +545,17 @@ impl AnalysisStage {
             })
         };
         // Two checks of the plateau behind the zone against conservation, independent of
-        // the particles' own densities: the density of the initial lattice layers it
-        // holds (their mass over the volume they span, stages::layers), and the pressure
-        // the momentum jump across the (steady) transmitted wave gives for the measured
-        // shock speed and velocities, P_b = P_a + rho_a (U - u_a) (u_b - u_a).
+        // the particles' own densities: the pressure the momentum jump across the
+        // (steady) transmitted wave gives for the measured shock speed and velocities,
+        // P_b = P_a + rho_a (U - u_a) (u_b - u_a); and, in a slab, the density of the
+        // initial lattice layers the plateau holds (their mass over the volume they
+        // span, stages::layers). Not in a suspension: there a layer's water and gold
+        // part by a good fraction of the spacing as the water flows round the spheres,
+        // so its position, and the span of a plateau a few D long, is uncertain by ten
+        // per cent (paper.yaml: 1.62 or 1.56 times compressed, from the particles'
+        // mean or their centre of mass, against 1.49 exact).
         let density_from_spacing = match zone_behind {
-            Some((k, lo, hi)) => {
+            Some((k, lo, hi)) if slab => {
                 let (spacing, _, ny) = lattice_shape(&c.geometry);
                 let area = (ny as f64 * spacing).powi(D as i32 - 1);
                 let along_x = |s: &State<D>| s.particles.x.iter().map(|p| p[0]).collect();
@@ -559,7 +564,7 @@ impl AnalysisStage {
                 let origin = -c.geometry.fluid_length;
                 Layers::new(&x0, &x, &initial.particles.m, origin, spacing, area).density(lo, hi)
             }
-            None => f64::NAN,
+            _ => f64::NAN,
         };
         let ahead = |name: &str| mixture_plateau(name, zone_ahead);
         let u_ahead = ahead("velocity_x_mixture");
@@ -627,13 +632,6 @@ impl AnalysisStage {
                 exact: waves.mixture_density,
             },
             Comparison {
-                name: "mixture_density_from_spacing",
-                label: "  the same from the lattice layers' spacing (kg/m3)".into(),
-                scale: 1.0,
-                simulated: density_from_spacing,
-                exact: waves.mixture_density,
-            },
-            Comparison {
                 name: "mixture_pressure_from_jump",
                 label: format!("  pressure from the measured shock speed and velocity ({p_unit})"),
                 scale: p_scale,
@@ -641,7 +639,15 @@ impl AnalysisStage {
                 exact: waves.mixture_pressure,
             },
         ]);
-        if !slab {
+        if slab {
+            comparisons.push(Comparison {
+                name: "mixture_density_from_spacing",
+                label: "  metal density from the lattice layers' spacing (kg/m3)".into(),
+                scale: 1.0,
+                simulated: density_from_spacing,
+                exact: waves.mixture_density,
+            });
+        } else {
             comparisons.extend([
                 Comparison {
                     name: "metal_fraction_ahead",
@@ -948,8 +954,8 @@ impl Stage for AnalysisStage {
         //    (fluid_pressure_oscillation) in suspensions, slabs and columns; the
         //    reflection bound leaves out a phase at the other phase's shock pressure
         //    where that is beyond its EOS (it used to fail the analysis).
-        // 6: the plateau behind the zone checked against conservation: its density from
-        //    the lattice layers' spacing, its pressure from the measured jump; results
+        // 6: the plateau behind the zone checked against conservation: its pressure from
+        //    the measured jump, in a slab its density from the layers' spacing; results
         //    are flagged from the first record whose wave's leading edge reaches the
         //    right wall (right_wall_reached_time), not only from the Hugoniots' time.
         6

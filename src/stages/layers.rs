@@ -4,7 +4,9 @@
 //! are integrated by the continuity equation, and through a strong shock those need
 //! not add up to the volume the particles fill (the planar Noh plateau is 5.4 % above
 //! its spacing density at every resolution); beside the bin averages, this measures by
-//! how much, and so how much of a plateau's EOS pressure is that offset.
+//! how much, and so how much of a plateau's EOS pressure is that offset. It holds where
+//! the layers stay planes (columns, slabs); where the flow mixes them, as round the
+//! spheres of a suspension, a layer's position is no longer one number.
 
 use std::collections::BTreeMap;
 
