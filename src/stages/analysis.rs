@@ -649,6 +649,29 @@ impl AnalysisStage {
             });
         } else {
             comparisons.extend([
+                // Each phase's own volume-weighted pressure behind the zone: at
+                // equilibrium both are the mixture's, and apart they say how far from it
+                // the phases still are once their velocities agree.
+                Comparison {
+                    name: "suspension_fluid_pressure",
+                    label: format!(
+                        "  {} between the inclusions, behind the zone ({p_unit})",
+                        c.geometry.fluid
+                    ),
+                    scale: p_scale,
+                    simulated: mixture_plateau("pressure_fluid", zone_behind),
+                    exact: waves.mixture_pressure,
+                },
+                Comparison {
+                    name: "suspension_metal_pressure",
+                    label: format!(
+                        "  {} inclusions, behind the zone ({p_unit})",
+                        c.geometry.metal
+                    ),
+                    scale: p_scale,
+                    simulated: mixture_plateau("pressure_metal", zone_behind),
+                    exact: waves.mixture_pressure,
+                },
                 Comparison {
                     name: "metal_fraction_ahead",
                     label: "metal volume fraction ahead of the front".into(),
@@ -955,7 +978,8 @@ impl Stage for AnalysisStage {
         //    reflection bound leaves out a phase at the other phase's shock pressure
         //    where that is beyond its EOS (it used to fail the analysis).
         // 6: the plateau behind the zone checked against conservation: its pressure from
-        //    the measured jump, in a slab its density from the layers' spacing; results
+        //    the measured jump, in a slab its density from the layers' spacing; each
+        //    phase's pressure behind the zone in a suspension; results
         //    are flagged from the first record whose wave's leading edge reaches the
         //    right wall (right_wall_reached_time), not only from the Hugoniots' time.
         6
