@@ -10,9 +10,13 @@
 # against the Hugoniot, and its transmitted shock speed and the aspect ratio of the
 # shocked spheres against the finest run of the same scheme (they have no exact value).
 # Its relaxation length is not charted: in this scene the zone still fills the whole
-# shocked suspension when the first reflection arrives (a lower bound only), and a scene
-# where it ends inside (experiments/paper.yaml, 80 000 particles at 5 per D) costs
-# about 7 min per run, too much for a sweep of resolutions and schemes on 2 cores.
+# shocked suspension when the first reflection arrives (a lower bound only). The last
+# case is the scene where the zone ends inside the shocked suspension, paper.yaml's
+# (80 000 particles at 5 per D, about 14 min a run on 2 cores), too dear for a sweep of
+# every scheme: it runs contact SPH first order alone (paper.yaml's scheme), at 4, 5 and
+# 6 per D, and charts the relaxation lengths and the transmitted shock against the
+# finest run, and the water plateau against the Hugoniot. Its 5 per D run is
+# paper.yaml's, shared through the cache.
 #
 # `mesoshock study experiments/convergence.yaml` writes, into
 # artifacts/studies/convergence/: summary.{csv,nc} (every run, with its cost:
@@ -20,32 +24,51 @@
 # row per charted point, with the observed order of its line) and
 # convergence_<case>.{png,svg}: error against particle-steps, log-log, one line per
 # scheme. Adding a resolution to a list computes only that resolution. About 35 min on
-# 2 cores, most of it the 3D case at 10 per D.
+# 2 cores for the first four cases, most of it the 3D case at 10 per D, and 51 min more
+# for the paper scene (6.8, 14.3 and 30.3 min at 4, 5 and 6 per D on 2026-12-18).
+#
+# The schemes are zipped per case (`zip: *schemes`, a YAML alias of the first case's),
+# so that the paper scene can run one of them.
 cases:
   - name: water-wall
     base: validation/water-wall.yaml
     sweep: {geometry.particles_per_diameter: [5, 10, 20, 40, 80]}
+    zip: &schemes
+      impact.scheme.kind: [contact, contact, contact, monaghan]
+      impact.scheme.order: [first, second, second, first]
+      impact.scheme.limiter: [minmod, minmod, van_leer, minmod]
     errors: [l1_error_density, l1_error_velocity, l1_error_pressure, fluid_pressure,
              fluid_shock_speed]
   - name: water-gold
     base: validation/water-gold.yaml
     sweep: {geometry.particles_per_diameter: [5, 10, 20, 40]}
+    zip: *schemes
     errors: [l1_error_density, l1_error_velocity, l1_error_pressure, mixture_pressure,
              mixture_shock_speed]
   - name: sod
     base: validation/sod.yaml
     sweep: {geometry.particles_per_diameter: [2, 4, 8, 16]}
+    zip: *schemes
     errors: [l1_error_density, l1_error_velocity, l1_error_pressure, star_pressure,
              shock_position]
   - name: suspension-3d
     base: ../pipeline.yaml
     sweep: {geometry.particles_per_diameter: [4, 6, 8, 10]}
+    zip: *schemes
     errors: [fluid_pressure]
     against_finest: [mixture_shock_speed_simulated, aspect_ratio_behind]
-zip:
-  impact.scheme.kind: [contact, contact, contact, monaghan]
-  impact.scheme.order: [first, second, second, first]
-  impact.scheme.limiter: [minmod, minmod, van_leer, minmod]
+  - name: paper-scene
+    base: paper.yaml
+    sweep: {geometry.particles_per_diameter: [4, 5, 6]}
+    zip:
+      impact.scheme.kind: [contact]
+      impact.scheme.order: [first]
+      impact.scheme.limiter: [minmod]
+    errors: [fluid_pressure]
+    against_finest: [relaxation_length_D_0.1, relaxation_length_D_0.05,
+                     relaxation_length_D_0.02, mixture_shock_speed_simulated,
+                     mixture_pressure_simulated, suspension_fluid_pressure_simulated,
+                     suspension_metal_pressure_simulated]
 convergence:
   along: geometry.particles_per_diameter
   labels: [contact 1st order, contact 2nd minmod, contact 2nd van Leer, Monaghan AV]

@@ -38,6 +38,7 @@ fn series(label: &str, x: &[f64], y: &[f64], scale: f64) -> Series {
         label: label.into(),
         x: x.to_vec(),
         y: y.iter().map(|v| v * scale).collect(),
+        lower_bounds: vec![],
     }
 }
 
@@ -106,6 +107,7 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
             label: format!("threshold {thr}"),
             x: vec![x[0], x[x.len() - 1]],
             y: vec![*thr, *thr],
+            lower_bounds: vec![],
         });
     }
     let stem = dir.join("phase_velocities");
@@ -298,6 +300,7 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
                 continue;
             }
             lines.push(Series {
+                lower_bounds: rows.iter().map(|&k| bound[k] == 1.0).collect(),
                 label: format!(
                     "{}|u_f - u_M| > {} v0{}",
                     if several {
@@ -307,7 +310,7 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
                     },
                     c.trim_start_matches("relaxation_length_D_"),
                     if bounded {
-                        " (some runs: lower bound)"
+                        " (open circles: lower bounds)"
                     } else {
                         ""
                     }
@@ -368,6 +371,7 @@ pub fn convergence_figures(lines: &[Line], dir: &Path) -> Result<Vec<PathBuf>, S
                         },
                         x: l.points.iter().map(|p| p.particle_steps).collect(),
                         y: l.points.iter().map(|p| p.error).collect(),
+                        lower_bounds: vec![],
                     })
                     .collect(),
                 log_y: true,

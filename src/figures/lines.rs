@@ -21,6 +21,9 @@ pub struct Series {
     pub x: Vec<f64>,
     /// Ordinates; NaN leaves a gap in the line.
     pub y: Vec<f64>,
+    /// Points that are only lower bounds (a relaxation length whose zone still fills
+    /// the shocked region), drawn as open circles; empty when none is.
+    pub lower_bounds: Vec<bool>,
 }
 
 /// One panel of a line figure: its own y axis and legend, the figure's x axis.
@@ -228,6 +231,20 @@ impl PanelDraw<'_> {
                         .draw_series(run.iter().map(|&p| Circle::new(p, 4, colour.filled())))
                         .map_err(text)?;
                 }
+            }
+            let drawable = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
+            let bounds: Vec<(f64, f64)> = (0..series.x.len())
+                .filter(|&i| series.lower_bounds.get(i) == Some(&true))
+                .map(|i| (series.x[i], series.y[i]))
+                .filter(|&(x, y)| drawable(x, log_x) && drawable(y, log_y))
+                .collect();
+            for &p in &bounds {
+                chart
+                    .draw_series([
+                        Circle::new(p, 6, WHITE.filled()),
+                        Circle::new(p, 6, colour.stroke_width(2)),
+                    ])
+                    .map_err(text)?;
             }
         }
         if !self.panel.series.is_empty() {

@@ -41,6 +41,7 @@ fn series(label: &str, x: &[f64], f: impl Fn(f64) -> f64) -> Series {
         label: label.into(),
         x: x.to_vec(),
         y: x.iter().map(|&x| f(x)).collect(),
+        lower_bounds: vec![],
     }
 }
 
@@ -90,7 +91,11 @@ fn log_log_sweep_with_markers() {
         y_label: "L1 density error".into(),
         series: vec![
             series("contact SPH", &cost, |c| 3.0 / c.sqrt()),
-            series("first order", &cost, |c| 10.0 / c),
+            Series {
+                // The last two points only lower bounds: drawn as open circles.
+                lower_bounds: vec![false, false, false, true, true],
+                ..series("first order", &cost, |c| 10.0 / c)
+            },
         ],
         log_y: true,
     };
@@ -136,6 +141,7 @@ fn nan_gaps_all_nan_and_empty_series() {
         label: "empty".into(),
         x: vec![],
         y: vec![],
+        lower_bounds: vec![],
     };
     let linear = Panel {
         y_label: "signal".into(),
@@ -267,6 +273,7 @@ fn bad_input_is_an_error_naming_the_file() {
             label: "short".into(),
             x: vec![1.0, 2.0],
             y: vec![1.0],
+            lower_bounds: vec![],
         }],
         log_y: false,
     };
