@@ -290,7 +290,8 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
             let rows: Vec<usize> = (0..summary.rows.len())
                 .filter(|&k| summary.rows[k].case == *case)
                 .collect();
-            let bounded = rows.iter().any(|&k| bound[k] == 1.0);
+            let lower_bounds: Vec<bool> = rows.iter().map(|&k| bound[k] == 1.0).collect();
+            let bounded = lower_bounds.contains(&true);
             let x: Vec<f64> = rows
                 .iter()
                 .map(|&k| summary.rows[k].values[0].parse().unwrap_or(f64::NAN))
@@ -300,7 +301,6 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
                 continue;
             }
             lines.push(Series {
-                lower_bounds: rows.iter().map(|&k| bound[k] == 1.0).collect(),
                 label: format!(
                     "{}|u_f - u_M| > {} v0{}",
                     if several {
@@ -317,6 +317,7 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
                 ),
                 x,
                 y: rows.iter().map(|&k| y[k]).collect(),
+                lower_bounds,
             });
         }
     }

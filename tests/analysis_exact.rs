@@ -8,7 +8,7 @@ use mesoshock::engine::runner::RunOptions;
 use mesoshock::engine::store::Store;
 use mesoshock::io::nc::{read_column, read_number};
 use mesoshock::stages::registry;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 const SCENE: &str = "
 geometry: {dims: 1, diameter: 1.0e-6, particles_per_diameter: 20, fluid_length: 20.0e-6,
@@ -16,10 +16,11 @@ geometry: {dims: 1, diameter: 1.0e-6, particles_per_diameter: 20, fluid_length: 
 impact: {v0: 2000.0, t_end: 4.5e-9, snapshots: [1.0e-9, 2.0e-9, 3.0e-9, 3.5e-9, 4.0e-9]}
 ";
 
-#[test]
-fn analysis_of_a_1d_run_matches_the_hugoniot_in_the_water() {
+/// Run every stage of the pipeline `text` into a fresh cache, on one thread; the cache
+/// (kept alive with the result) and the analysis output.
+fn run_scene(text: &str) -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
-    let cfg = config::parse(SCENE, Path::new("scene.yaml")).unwrap();
+    let cfg = config::parse(text, Path::new("scene.yaml")).unwrap();
     let pipeline = registry::pipeline(&cfg).unwrap();
     let store = Store::open(&dir.path().join("artifacts")).unwrap();
     let options = RunOptions {
@@ -27,7 +28,14 @@ fn analysis_of_a_1d_run_matches_the_hugoniot_in_the_water() {
         ..RunOptions::default()
     };
     let reports = pipeline.run(&store, &options, |_| {}).unwrap();
-    let analysis = &reports.last().unwrap().output;
+    let analysis = reports.last().unwrap().output.clone();
+    (dir, analysis)
+}
+
+#[test]
+fn analysis_of_a_1d_run_matches_the_hugoniot_in_the_water() {
+    let (_dir, analysis) = run_scene(SCENE);
+    let analysis = &analysis;
     for (name, tolerance) in [
         ("fluid_pressure", 0.01),
         ("fluid_density", 0.01),
@@ -83,16 +91,8 @@ impact: {v0: 2000.0, t_end: 2.2e-9, snapshots: [1.0e-9, 1.4e-9, 1.8e-9, 2.0e-9, 
 
 #[test]
 fn a_wave_that_outruns_the_hugoniot_flags_results_from_when_it_meets_the_right_wall() {
-    let dir = tempfile::tempdir().unwrap();
-    let cfg = config::parse(LAYERS_TO_THE_WALL, Path::new("scene.yaml")).unwrap();
-    let pipeline = registry::pipeline(&cfg).unwrap();
-    let store = Store::open(&dir.path().join("artifacts")).unwrap();
-    let options = RunOptions {
-        threads: 1,
-        ..RunOptions::default()
-    };
-    let reports = pipeline.run(&store, &options, |_| {}).unwrap();
-    let analysis = &reports.last().unwrap().output;
+    let (_dir, analysis) = run_scene(LAYERS_TO_THE_WALL);
+    let analysis = &analysis;
     let number = |name: &str| read_number(analysis, name).unwrap();
     let (hugoniot, reached) = (number("right_wall_time"), number("right_wall_reached_time"));
     println!("right wall: Hugoniots {hugoniot:.4e} s, leading edge {reached:.4e} s");

@@ -232,7 +232,6 @@ impl PanelDraw<'_> {
                         .map_err(text)?;
                 }
             }
-            let drawable = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
             let bounds: Vec<(f64, f64)> = (0..series.x.len())
                 .filter(|&i| series.lower_bounds.get(i) == Some(&true))
                 .map(|i| (series.x[i], series.y[i]))
@@ -262,14 +261,18 @@ impl PanelDraw<'_> {
     }
 }
 
+/// Whether `v` can be drawn: finite, and positive on a log axis.
+fn drawable(v: f64, log: bool) -> bool {
+    v.is_finite() && (!log || v > 0.0)
+}
+
 /// The drawable stretches of a series: consecutive points that are finite (and positive
 /// on a log axis); anything else breaks the line.
 fn runs(series: &Series, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
-    let ok = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
     let mut runs = vec![];
     let mut run = vec![];
     for (&x, &y) in series.x.iter().zip(&series.y) {
-        if ok(x, log_x) && ok(y, log_y) {
+        if drawable(x, log_x) && drawable(y, log_y) {
             run.push((x, y));
         } else if !run.is_empty() {
             runs.push(std::mem::take(&mut run));

@@ -296,6 +296,28 @@ pub fn check_state<const D: usize>(
     }
 }
 
+/// The open per-particle sums of one pair chunk, particle i in slot (i - first) mod
+/// the ring's length ([`Neighbourhood::open_sums`]).
+struct OpenSums<T> {
+    slots: Vec<T>,
+    first: usize,
+    mask: usize,
+}
+
+impl<T: Default> OpenSums<T> {
+    /// Particle i's sums.
+    #[inline]
+    fn at(&mut self, i: usize) -> &mut T {
+        &mut self.slots[(i - self.first) & self.mask]
+    }
+
+    /// Particle i's finished sums, its slot emptied for the particle that reuses it.
+    #[inline]
+    fn take(&mut self, i: usize) -> T {
+        std::mem::take(self.at(i))
+    }
+}
+
 impl<const D: usize> Neighbourhood<D> {
     /// Rebuild views, ghosts and grid from `parts` at time t.
     pub fn build(
@@ -661,11 +683,8 @@ impl<const D: usize> Neighbourhood<D> {
         let mut normalisers = std::mem::take(&mut self.normalisers);
         clear_to_fit(&mut normalisers, self.points.capacity());
         normalisers.resize(self.points.len(), Symmetric::default());
-        // The open moments live in a ring of slots (`ring_slots`).
         self.in_pair_chunks(&mut normalisers[..n], |first, out| {
-            let slots = self.ring_slots(out.len());
-            let mask = slots - 1;
-            let mut acc = vec![Normaliser::<D>::default(); slots];
+            let mut acc = self.open_sums::<Normaliser<D>>(first, out.len());
             self.for_each_chunk_pair_closing(
                 first,
                 first + out.len(),
@@ -676,17 +695,13 @@ impl<const D: usize> Neighbourhood<D> {
                     let n = dx / r;
                     let w = -WendlandC2::<D>::dw_dr(r, h) * r;
                     if ends.low() {
-                        acc[(i - first) & mask].add(&n, w * self.points[j].vol);
+                        acc.at(i).add(&n, w * self.points[j].vol);
                     }
                     if ends.high() {
-                        acc[(j - first) & mask].add(&n, w * self.points[i].vol);
+                        acc.at(j).add(&n, w * self.points[i].vol);
                     }
                 },
-                |acc, i| {
-                    let slot = &mut acc[(i - first) & mask];
-                    out[i - first] = slot.finish();
-                    *slot = Normaliser::default();
-                },
+                |acc, i| out[i - first] = acc.take(i).finish(),
             );
         });
         for (k, ghost) in self.ghosts.iter().enumerate() {
@@ -700,12 +715,8 @@ impl<const D: usize> Neighbourhood<D> {
     /// The corrected gradients of the particles first..first + out.len(), from one
     /// visit of each pair: grad_j W_ji = -grad_i W_ij and x_i - x_j = -dx, so both ends'
     /// terms come from one kernel evaluation.
-    /// The open sums live in a ring of slots, as the normalisers' do
-    /// ([`Self::ring_slots`]).
     fn chunk_gradients(&self, first: usize, out: &mut [Gradient<D>]) {
-        let slots = self.ring_slots(out.len());
-        let mask = slots - 1;
-        let mut acc = vec![GradientSums::<D>::default(); slots];
+        let mut acc = self.open_sums::<GradientSums<D>>(first, out.len());
         self.for_each_chunk_pair_closing(
             first,
             first + out.len(),
@@ -716,14 +727,14 @@ impl<const D: usize> Neighbourhood<D> {
                 let grad_w = -dx * (WendlandC2::<D>::dw_dr(r, h) / r);
                 let (dp, dv) = (pj.p - pi.p, pj.v - pi.v);
                 if ends.low() {
-                    acc[(i - first) & mask].add(&dx, &(grad_w * pj.vol), dp, &dv);
+                    acc.at(i).add(&dx, &(grad_w * pj.vol), dp, &dv);
                 }
                 if ends.high() {
-                    acc[(j - first) & mask].add(&dx, &(grad_w * pi.vol), dp, &dv);
+                    acc.at(j).add(&dx, &(grad_w * pi.vol), dp, &dv);
                 }
             },
             |acc, i| {
-                let a = std::mem::take(&mut acc[(i - first) & mask]);
+                let a = acc.take(i);
                 out[i - first] = match a.m.try_inverse() {
                     Some(minv) if minv.iter().all(|c| c.is_finite()) => Gradient {
                         p: minv.transpose() * a.p,
@@ -735,16 +746,21 @@ impl<const D: usize> Neighbourhood<D> {
         );
     }
 
-    /// Slots of the ring that holds the open per-particle sums of a pair chunk of
-    /// `len` particles: a particle's sums are complete once its own forward list is
-    /// visited ([`Self::for_each_chunk_pair_closing`]), and no pair reaches more than
-    /// `reach_ahead` particles ahead, so a power of two past that reach holds every
-    /// open one: a fixed few MB a thread instead of a slot for every particle of the
-    /// chunk. The sums are added in the same order either way.
-    fn ring_slots(&self, len: usize) -> usize {
-        (self.reach_ahead + 1)
+    /// The open per-particle sums of the pair chunk of `len` particles from `first`:
+    /// a particle's sums are complete once its own forward list is visited
+    /// ([`Self::for_each_chunk_pair_closing`]), and no pair reaches more than
+    /// `reach_ahead` particles ahead, so a ring of a power of two past that reach holds
+    /// every open one: a fixed few MB a thread instead of a slot for every particle of
+    /// the chunk. The sums are added in the same order either way.
+    fn open_sums<T: Clone + Default>(&self, first: usize, len: usize) -> OpenSums<T> {
+        let slots = (self.reach_ahead + 1)
             .next_power_of_two()
-            .min(len.next_power_of_two())
+            .min(len.next_power_of_two());
+        OpenSums {
+            slots: vec![T::default(); slots],
+            first,
+            mask: slots - 1,
+        }
     }
 
     /// Bytes held by this evaluation's scratch, by part (for the benchmark's

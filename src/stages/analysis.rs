@@ -310,24 +310,25 @@ pub struct Findings {
 /// between the state ahead (-v0) and the one behind (at rest in the fluid, the mixture
 /// velocity once the shock is in the suspension).
 fn front_at(waves: &Waves, x: &[f64], u: &[f64], t: f64) -> f64 {
-    let behind = if t > waves.contact_time {
-        waves.mixture_velocity
-    } else {
-        0.0
-    };
-    front_position(x, u, 0.5 * (behind - waves.v0)).unwrap_or(f64::NAN)
+    front_position(x, u, 0.5 * (velocity_behind(waves, t) - waves.v0)).unwrap_or(f64::NAN)
 }
 
 /// The leading edge of the mixture velocity profile `u` at time `t`: where it first
 /// departs from the state ahead (-v0) by 1 % of the jump to the state behind (as in
 /// [`front_at`]); the state ahead is uniform to round-off, so 1 % is well clear of it.
 fn leading_edge(waves: &Waves, x: &[f64], u: &[f64], t: f64) -> f64 {
-    let behind = if t > waves.contact_time {
+    let level = -waves.v0 + 0.01 * (velocity_behind(waves, t) + waves.v0);
+    front_position(x, u, level).unwrap_or(f64::NAN)
+}
+
+/// The velocity behind the wave at time `t`: at rest in the fluid, the mixture's once
+/// the shock is in the suspension.
+fn velocity_behind(waves: &Waves, t: f64) -> f64 {
+    if t > waves.contact_time {
         waves.mixture_velocity
     } else {
         0.0
-    };
-    front_position(x, u, -waves.v0 + 0.01 * (behind + waves.v0)).unwrap_or(f64::NAN)
+    }
 }
 
 impl AnalysisStage {
@@ -366,14 +367,15 @@ impl AnalysisStage {
             let edge = leading_edge(&waves, &profiles.x, u, t);
             edge >= c.geometry.suspension_length - v0 * t - margin
         };
-        let wall_reached_at = (0..dense.times.len())
-            .filter(|&k| leading_edge_near_wall(dense, k))
-            .map(|k| dense.times[k])
-            .chain(
-                (0..set.times.len())
-                    .filter(|&k| leading_edge_near_wall(set, k))
-                    .map(|k| set.times[k]),
-            )
+        // Records are in time order, so each set's first such record is its earliest.
+        let first_near_wall = |profiles: &ProfileSet| {
+            (0..profiles.times.len())
+                .find(|&k| leading_edge_near_wall(profiles, k))
+                .map(|k| profiles.times[k])
+        };
+        let wall_reached_at = [first_near_wall(dense), first_near_wall(set)]
+            .into_iter()
+            .flatten()
             .fold(waves.right_wall_time, f64::min);
         let reflected = |t: f64, behind: f64| t >= wall_reached_at || waves.reflected(t, behind);
         let mut snapshots = Vec::new();

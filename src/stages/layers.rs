@@ -65,17 +65,20 @@ impl Layers {
             return f64::NAN;
         };
         let consecutive = (last - first) as usize + 1 == inside.len();
-        let mean = |k: i64| self.layers.get(&k).map(Layer::mean_x);
-        let (Some(before), Some(after)) = (mean(first - 1), mean(last + 1)) else {
+        // The window's layers with a neighbour on each side (None if one is missing).
+        let Some(positions) = (first - 1..=last + 1)
+            .map(|k| self.layers.get(&k).map(Layer::mean_x))
+            .collect::<Option<Vec<f64>>>()
+        else {
             return f64::NAN;
         };
-        let positions: Vec<f64> = (first - 1..=last + 1).filter_map(mean).collect();
         let ordered = positions.windows(2).all(|w| w[0] < w[1]);
         if !consecutive || !ordered || inside.len() < 2 {
             return f64::NAN;
         }
-        let (a, b) = (positions[1], positions[positions.len() - 2]);
-        let span = 0.5 * (b + after) - 0.5 * (before + a);
+        let n = positions.len();
+        let span =
+            0.5 * (positions[n - 2] + positions[n - 1]) - 0.5 * (positions[0] + positions[1]);
         let mass: f64 = inside.iter().map(|k| self.layers[k].mass).sum();
         mass / (span * self.area)
     }
