@@ -495,11 +495,7 @@ impl<const D: usize> Neighbourhood<D> {
         let n = self.n_real;
         let mut lists = std::mem::take(&mut self.lists);
         lists.rebuild(n, |i, out| {
-            self.scan_neighbours(i, |j, _, _, _| {
-                if j > i {
-                    out.push(j as u32);
-                }
-            })
+            self.scan_neighbours(i, |j, _, _, _| out.push(j as u32))
         });
         self.lists = lists;
         self.pair_chunk = pair_chunk(n);
@@ -629,14 +625,15 @@ impl<const D: usize> Neighbourhood<D> {
             .collect()
     }
 
-    /// The cell-list scan behind the neighbour lists.
+    /// The cell-list scan behind the neighbour lists: the points j > i within (1 +
+    /// SKIN) of their pair support.
     #[inline]
     fn scan_neighbours(&self, i: usize, mut f: impl FnMut(usize, Vector<D>, f64, f64)) {
         let pi = &self.points[i];
         let reach2 = self.reach * self.reach;
         let widen = (1.0 + SKIN) * (1.0 + SKIN);
         self.grid
-            .for_each_candidate(i, &self.points, self.reach, |j, dx| {
+            .for_each_candidate_above(i, &self.points, self.reach, |j, dx| {
                 let r2 = dx.norm_squared();
                 // Cheap reject on the largest reach before touching point j's record.
                 if r2 >= reach2 {

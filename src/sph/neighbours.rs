@@ -172,15 +172,17 @@ impl<const D: usize> CellGrid<D> {
         dx
     }
 
-    /// Call `f(j, x_j - x_i)` for every point j != i in the cells of point i's 5^D
+    /// Call `f(j, x_j - x_i)` for every point j > i in the cells of point i's 5^D
     /// block whose box comes within `reach` (m, at most the build's) of point i, in a
-    /// fixed order. The caller filters by distance.
+    /// fixed order. The caller filters by distance. Only j > i: the neighbour lists
+    /// hold each pair once, and testing the index first spares half the candidates
+    /// the load of their position.
     ///
     /// Cells are numbered with the last axis fastest, so the cells of one row along it
     /// hold consecutive points: each row of the block is scanned as one or two (where
     /// it wraps) contiguous runs, cut to the cells the reach allows.
     #[inline]
-    pub fn for_each_candidate<P: Positioned<D>>(
+    pub fn for_each_candidate_above<P: Positioned<D>>(
         &self,
         i: usize,
         points: &[P],
@@ -237,7 +239,7 @@ impl<const D: usize> CellGrid<D> {
             let (s, e) = (self.start[c_lo] as usize, self.start[c_hi + 1] as usize);
             for &j in &self.order[s..e] {
                 let j = j as usize;
-                if j != i {
+                if j > i {
                     f(j, self.displacement(xi, points[j].position()));
                 }
             }
@@ -317,16 +319,13 @@ mod tests {
         grid.build(&pts, support, support, &domain).unwrap();
         for i in 0..pts.len() {
             let mut found = vec![];
-            grid.for_each_candidate(i, &pts, support, |j, dx| {
+            grid.for_each_candidate_above(i, &pts, support, |j, dx| {
                 if dx.norm() < support {
                     found.push((j, dx));
                 }
             });
             let mut brute = vec![];
-            for j in 0..pts.len() {
-                if j == i {
-                    continue;
-                }
+            for j in i + 1..pts.len() {
                 let dx = grid.displacement(&pts[i], &pts[j]);
                 if dx.norm() < support {
                     brute.push((j, dx));
