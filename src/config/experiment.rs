@@ -169,12 +169,19 @@ pub struct Experiment {
     pub stability: Option<Stability>,
 }
 
-/// A swept value as written (YAML, trimmed).
+/// A swept value as written (YAML, trimmed; a list on one line, `[a, b]`, so a run's
+/// description stays one line).
 pub fn plain(v: &Value) -> String {
-    serde_yaml::to_string(v)
-        .unwrap_or_default()
-        .trim()
-        .to_string()
+    match v {
+        Value::Sequence(items) => {
+            let items: Vec<String> = items.iter().map(plain).collect();
+            format!("[{}]", items.join(", "))
+        }
+        _ => serde_yaml::to_string(v)
+            .unwrap_or_default()
+            .trim()
+            .to_string(),
+    }
 }
 
 /// `path = value, ...` for a run's swept values.
@@ -699,6 +706,13 @@ mod tests {
         let p = dir.join(name);
         std::fs::write(&p, text).unwrap();
         p
+    }
+
+    #[test]
+    fn a_swept_list_is_described_on_one_line() {
+        let v: Value = serde_yaml::from_str("[8.0e-10, 1.2e-9]").unwrap();
+        assert_eq!(plain(&v), "[8e-10, 1.2e-9]");
+        assert_eq!(plain(&Value::from(500.0)), "500.0");
     }
 
     const BASE: &str = "geometry: {dims: 1, diameter: 1.0e-6, particles_per_diameter: 4, fluid_length: 2.0e-6, suspension_length: 4.0e-6, cross_section: 1.0e-6, phi: 0.3}\nimpact: {v0: 2000.0, t_end: 1.0e-9}\n";
