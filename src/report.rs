@@ -402,7 +402,7 @@ fn quantity_label(q: &str) -> String {
         "l1_error_pressure" => "L1 error of pressure (Pa)".into(),
         q => {
             let (name, against) = match q.strip_suffix(" vs finest") {
-                Some(name) => (name.trim_end_matches("_simulated"), "rel. to finest"),
+                Some(name) => (name.trim_end_matches("_simulated"), "vs finest"),
                 None => (q, "rel. error"),
             };
             format!("{} ({against})", name.replace('_', " "))

@@ -156,6 +156,15 @@ impl Figure for LineFigure<'_> {
     }
 }
 
+/// The font size (px) of a y axis description: 18, or smaller so that a long one (a
+/// convergence panel's "suspension metal pressure (vs finest)") stays within its
+/// panel's height of `height` px rather than running into the next panel (about 0.45
+/// em a character in the bundled font).
+fn desc_size_to_fit(label: &str, height: u32) -> u32 {
+    let chars = label.chars().count().max(1) as f64;
+    ((height as f64 / (0.45 * chars)).floor() as u32).clamp(11, 18)
+}
+
 /// One panel to draw, whatever its axis types.
 struct PanelDraw<'a> {
     panel: &'a Panel,
@@ -186,11 +195,13 @@ impl PanelDraw<'_> {
             .map_err(text)?;
         let x_tick = |v: &f64| self.ticks.0.label(*v);
         let y_tick = |v: &f64| self.ticks.1.label(*v);
+        let desc_size =
+            desc_size_to_fit(&self.panel.y_label, chart.plotting_area().dim_in_pixel().1);
         let mut mesh = chart.configure_mesh();
         mesh.x_label_formatter(&x_tick)
             .y_label_formatter(&y_tick)
             .label_style((FONT, 15))
-            .axis_desc_style((FONT, 18))
+            .axis_desc_style((FONT, desc_size))
             .light_line_style(BLACK.mix(0.04))
             .y_desc(&self.panel.y_label);
         if let Some(label) = self.x_label {
