@@ -253,8 +253,8 @@ impl Summary {
         let _ = writeln!(out, "{}", header.join(","));
         let values: Vec<Vec<f64>> = columns.iter().map(|c| self.column(c)).collect();
         for (k, r) in self.rows.iter().enumerate() {
-            let mut cells: Vec<String> = case.iter().map(|_| r.case.clone()).collect();
-            cells.extend(r.values.iter().cloned());
+            let mut cells: Vec<String> = case.iter().map(|_| csv_text(&r.case)).collect();
+            cells.extend(r.values.iter().map(|v| csv_text(v)));
             cells.extend(values.iter().map(|column| {
                 let v = column[k];
                 if v.is_nan() {
@@ -263,7 +263,7 @@ impl Summary {
                     format!("{v:e}")
                 }
             }));
-            cells.push(r.analysis.display().to_string());
+            cells.push(csv_text(&r.analysis.display().to_string()));
             cells.push(csv_text(&r.failure));
             let _ = writeln!(out, "{}", cells.join(","));
         }
@@ -326,7 +326,8 @@ impl Summary {
 }
 
 /// A CSV cell holding `text` as is: quoted where it has a comma, a quote or a line
-/// break (a breakdown's message may).
+/// break (a breakdown's message may, and so does a swept list such as per-run
+/// snapshots, `[a, b]`).
 fn csv_text(text: &str) -> String {
     if text.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", text.replace('"', "\"\""))
@@ -367,4 +368,29 @@ fn units_of(name: &str) -> &'static str {
             },
             |(_, u)| u,
         )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_cells_with_commas_stay_one_cell() {
+        let summary = Summary {
+            parameters: vec!["impact.v0".into(), "impact.snapshots".into()],
+            rows: vec![Row {
+                case: "gold, Table 1".into(),
+                values: vec!["500.0".into(), "[8e-10, 1.2e-9]".into()],
+                analysis: PathBuf::from("artifacts/analysis/k/output.nc"),
+                failure: String::new(),
+                numbers: vec![("relaxation_length_D_0.1".into(), 2.0)],
+            }],
+        };
+        let csv = summary.csv();
+        let row = csv.lines().nth(1).expect("one row");
+        assert_eq!(
+            row, "500.0,\"[8e-10, 1.2e-9]\",2e0,artifacts/analysis/k/output.nc,",
+            "{csv}"
+        );
+    }
 }
