@@ -134,11 +134,12 @@ impl Figure for LineFigure<'_> {
             .panels
             .iter()
             .flat_map(|p| p.series.iter().flat_map(|s| s.x.iter().copied()));
-        let x = axis_range(all_x, log_x, false);
+        // Markers at the ends would sit on the frame: pad the axis then.
+        let x = axis_range(all_x, log_x, self.options.markers && !log_x);
         for (i, (panel, part)) in self.panels.iter().zip(&parts).enumerate() {
             let x_label = (i + 1 == self.panels.len()).then_some(self.x_label);
             let all_y = panel.series.iter().flat_map(|s| s.y.iter().copied());
-            let y = axis_range(all_y, panel.log_y, true);
+            let y = legend_headroom(axis_range(all_y, panel.log_y, true), panel);
             let draw = PanelDraw {
                 panel,
                 x_label,
@@ -154,6 +155,18 @@ impl Figure for LineFigure<'_> {
         }
         root.present().map_err(text)
     }
+}
+
+/// A linear y range with room above the data for the legend in the upper right
+/// corner, a tenth of the range per entry, so it does not hide the top points (a
+/// study plot has one entry per threshold and case). A log axis is left as it is.
+fn legend_headroom(y: Range<f64>, panel: &Panel) -> Range<f64> {
+    if panel.log_y {
+        return y;
+    }
+    let entries = panel.series.iter().filter(|s| !s.label.is_empty()).count();
+    let span = y.end - y.start;
+    y.start..y.end + 0.1 * entries as f64 * span
 }
 
 /// The font size (px) of a y axis description: 18, or smaller so that a long one (a
