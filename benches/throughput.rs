@@ -3,8 +3,9 @@
 //! spheres at volume fraction 0.3 in water, everything moving at -2000 m/s onto a rigid
 //! wall. Prints particle-steps per second (one RK2 step counts once), the share of time
 //! in neighbour search, and bytes per particle (with its parts, and the peak during the
-//! timed steps, transient buffers included, from a counting allocator); then a size
-//! sweep from 1e4 to 2e6 particles.
+//! timed steps, transient buffers included, from a counting allocator); then the
+//! bound the pair work alone sets on particle-steps per second ([`pair_ceiling`]); then
+//! a size sweep from 1e4 to 2e6 particles.
 //!
 //! `cargo bench --bench throughput` runs it all; `-- quick` a reduced version;
 //! `-- N` only the 1 M scene with N steps per row; `-- first` first order only.
@@ -14,9 +15,12 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use mesoshock::config::GeometryParams;
+use mesoshock::physics::kernel::WendlandC2;
 use mesoshock::physics::material::Material;
+use mesoshock::physics::riemann::{RiemannSide, Vertex, solve_with_vertices};
 use mesoshock::sph::Vector;
 use mesoshock::sph::domain::{Axis, Domain, Wall};
+use mesoshock::sph::neighbourhood::{Neighbourhood, Point};
 use mesoshock::sph::particles::{Materials, State};
 use mesoshock::sph::scheme::{ContactConfig, ContactSph, Order};
 use mesoshock::sph::solver::{Integrator, Solver};
@@ -248,6 +252,7 @@ fn main() {
             }
         }
     }
+    pair_ceiling(&sc);
     if args.iter().any(|a| a.parse::<usize>().is_ok()) {
         return;
     }
@@ -284,4 +289,89 @@ fn main() {
         );
         println!("#   bytes/particle: {}", r.parts_line());
     }
+}
+
+/// The Riemann side of point `p` with normal velocity `u`.
+fn side(p: &Point<3>, u: f64) -> RiemannSide {
+    RiemannSide {
+        rho: p.rho,
+        u,
+        p: p.p,
+        a: p.c,
+        b: p.b,
+    }
+}
+
+/// What the pair work alone would allow: the pairs per particle of the 1 M scene, and
+/// one thread's time per pair for (a) the Riemann solve alone, its inputs laid out in
+/// one array, and (b) the least a first-order pair needs (offset, distance, normal
+/// velocities, the solve, dW/dr, both ends' three sums) over the scene's own lists,
+/// without normalisation, time-step bookkeeping or search. Two evaluations per step
+/// (SSP-RK2) then bound the particle-steps per second from above, whatever the rest
+/// of the step costs.
+fn pair_ceiling(sc: &Scene) {
+    let mut hood = Neighbourhood::<3>::default();
+    hood.build(&sc.state.particles, &sc.materials, &sc.domain, 0.0)
+        .expect("scene builds");
+    let n = hood.n_real;
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
+    for i in 0..n {
+        hood.for_each_forward_neighbour(i, |j, _, _, _| pairs.push((i as u32, j as u32)));
+    }
+    let per_particle = pairs.len() as f64 / n as f64;
+    let sides: Vec<(RiemannSide, RiemannSide, Vertex, Vertex)> = pairs
+        .iter()
+        .map(|&(i, j)| {
+            let (a, b) = (&hood.points[i as usize], &hood.points[j as usize]);
+            let dx = b.x - a.x;
+            let nrm = dx / dx.norm();
+            (
+                side(a, a.v.dot(&nrm)),
+                side(b, b.v.dot(&nrm)),
+                a.vertex,
+                b.vertex,
+            )
+        })
+        .collect();
+    let clock = Instant::now();
+    let mut sum = 0.0;
+    for (l, r, vl, vr) in std::hint::black_box(&sides) {
+        let c = solve_with_vertices(l, r, vl, vr);
+        sum += c.u_star + c.p_star;
+    }
+    let solve_ns = clock.elapsed().as_secs_f64() * 1e9 / sides.len() as f64;
+    std::hint::black_box(sum);
+    let mut acc = vec![(0.0f64, Vector::<3>::zeros(), 0.0f64); hood.points.len()];
+    let clock = Instant::now();
+    for &(i, j) in std::hint::black_box(&pairs) {
+        let (i, j) = (i as usize, j as usize);
+        let (a, b) = (&hood.points[i], &hood.points[j]);
+        let dx = b.x - a.x;
+        let r = dx.norm();
+        let nrm = dx / r;
+        let (u_a, u_b) = (a.v.dot(&nrm), b.v.dot(&nrm));
+        let c = solve_with_vertices(&side(a, u_a), &side(b, u_b), &a.vertex, &b.vertex);
+        let w = WendlandC2::<3>::dw_dr(r, 0.5 * (a.d + b.d));
+        let (wa, wb) = (w * b.vol, w * a.vol);
+        acc[i].0 += 0.5 * (u_a - u_b) * wa;
+        acc[i].1 += nrm * (c.p_star * wa);
+        acc[i].2 += c.p_star * c.u_star * wa;
+        acc[j].0 += 0.5 * (u_a - u_b) * wb;
+        acc[j].1 -= nrm * (c.p_star * wb);
+        acc[j].2 -= c.p_star * c.u_star * wb;
+    }
+    let pair_ns = clock.elapsed().as_secs_f64() * 1e9 / pairs.len() as f64;
+    std::hint::black_box(&acc);
+    let bound = |ns: f64| 1e9 / (2.0 * per_particle * ns);
+    println!(
+        "\n# pair-work ceiling, 1 thread ({per_particle:.1} pairs per particle within support)"
+    );
+    println!(
+        "#   Riemann solve alone: {solve_ns:.1} ns a pair -> at most {:.2e} particle-steps/s a thread",
+        bound(solve_ns)
+    );
+    println!(
+        "#   minimal first-order pair (geometry, solve, kernel, sums): {pair_ns:.1} ns a pair -> at most {:.2e} a thread",
+        bound(pair_ns)
+    );
 }
