@@ -1,43 +1,52 @@
-# Relaxation length over the impact velocity: the default scene hit at 500 to 3000 m/s.
-# Geometry and relax are shared by the runs of a case (they do not depend on v0);
-# impact, average and analysis run once per velocity. The wall shock reaches the
-# suspension at L_f / (c + s v0), earlier the faster the impact, so snapshots count
-# from that moment and each run ends 1 ns after it.
+# Relaxation length over the impact velocity on the paper's scene (paper.yaml: 1 um
+# gold at phi = 0.3 in water, 5 particles per D, 24 um of water, 16 um of suspension,
+# h = 1.3 d, the centred energy split). Geometry and relax are shared with paper.yaml
+# (they do not depend on v0); impact, average and analysis run once per velocity, and
+# the 2000 m/s run is paper.yaml's own.
 #
-# Above 2000 m/s the Table 1 gold leaves its EOS (the Grueneisen term in the seed's
-# gamma rho form has c^2 < 0 past rho/rho0 = 1.842) in a few gold particles, and the
-# guard stops the run. Measured (2026-12-17): at 3000 m/s at step 735, t = 1.263 ns
-# (rho/rho0 = 1.83); at 4000 m/s at step 674, t = 0.908 ns (1.857). A longer water
-# column does not cure it: with 12 um of water the 3000 m/s run still stops 1.2-1.4 ns
-# after contact (at 1.75 rho0 with this file's scheme, at 1.86 with the centred energy
-# split and h = 1.3 d), and at 4000 m/s 0.9 ns after it (1.93 rho0, centred, 1.3 d).
-# So the second case takes gold with the same Hugoniot in the common gamma0 rho0 form
-# (no such limit before the Hugoniot's own at 3.1 rho0), which also needs the centred
-# energy split and h = 1.3 d: with this file's scheme the water at the fixed wall
-# collapses the time step when the reflected wave comes back (3000 m/s at 1.51 ns,
-# 4000 m/s at 1.07 ns). At 3000 m/s that runs through; its zone fills the shocked
-# suspension and the reflection reaches it 0.4 ns after contact, so its lengths are
-# lower bounds, flagged. 4000 m/s is not in the file: with the gamma0 rho0 gold, the
-# centred split and h = 1.3 d its time step fell from 0.76 fs to 0.18 fs between 0.6
-# and 0.9 ns after contact (t = 1.02 to 1.31 ns), then so far that the run had not
-# gone 0.15 ns further in 21 min, when it was stopped.
+# The wall shock enters the suspension at L_f / (c + s v0) for Table 1 water (6.94,
+# 5.50, 4.56, 3.90, 3.02 ns at 500, 1000, 1500, 2000, 3000 m/s). Snapshots count from
+# that moment (paper.yaml's, 0.8 to 3.3 ns after it, and later ones where the impact is
+# slower). The slower the impact, the longer the zone, but the slower the reflected
+# waves too, so the slower runs go on longer; the analysis flags every snapshot a wave
+# reflected from a wall may have reached and the summary reads the last one before
+# that: 6.0, 5.0, 3.3, 3.0 and 1.8 ns after the contact at 500 ... 3000 m/s
+# (measured 2026-12-18, README "Experiments").
+#
+# Above 2000 m/s the Table 1 gold leaves its EOS: its Grueneisen term in the seed's
+# gamma rho form has c^2 < 0 past rho/rho0 = 1.842, which the shocked gold reaches (on
+# the default scene, 2026-12-17: at 3000 m/s 1.2-1.4 ns after the contact, at 4000 m/s
+# 0.9 ns after it, also with 12 um of water). So the second case takes gold with the
+# same Hugoniot in the common gamma0 rho0 form (no such limit before the Hugoniot's
+# own at 3.1 rho0).
+#
+# 4000 m/s is not in the file: there the Table 1 water gives out. Run as this file's
+# second case (2026-12-18), the water at the contact, squeezed between the wall shock
+# and the gold, reached 2.13 rho0 by 1.6 ns after the contact and 2.21 rho0 by 2.2 ns,
+# near the linear Hugoniot's singular compression s / (s - 1) = 2.25, where this EOS's
+# pressure and sound speed diverge (particle 56679: 623 GPa, c = 117 km/s). The CFL
+# step follows the sound speed (3.6 fs at the start, 1.0 fs at 4.05 ns, 0.38 fs at
+# 4.62 ns); the run was stopped there, 72 min in on one thread. It needs a water EOS
+# that holds past 2.2 rho0, not another solver setting.
 set:
   impact.snapshots_from_contact: true
-  impact.snapshots: [-0.4e-9, -0.2e-9, 0.0, 0.2e-9, 0.4e-9, 0.6e-9, 0.8e-9, 1.0e-9]
 cases:
   - name: table-1 gold
-    base: ../pipeline.yaml
+    base: paper.yaml
     zip:
       impact.v0: [500.0, 1000.0, 1500.0, 2000.0]
-      impact.t_end: [2.2e-9, 1.95e-9, 1.8e-9, 1.65e-9]
+      impact.t_end: [14.94e-9, 11.51e-9, 9.07e-9, 7.2e-9]
+      impact.snapshots:
+        - [0.8e-9, 1.2e-9, 1.8e-9, 2.4e-9, 3.0e-9, 3.3e-9, 4.0e-9, 5.0e-9, 6.0e-9, 7.0e-9, 8.0e-9]
+        - [0.8e-9, 1.2e-9, 1.8e-9, 2.4e-9, 3.0e-9, 3.3e-9, 4.0e-9, 5.0e-9, 6.0e-9]
+        - [0.8e-9, 1.2e-9, 1.8e-9, 2.4e-9, 3.0e-9, 3.3e-9, 4.0e-9, 4.5e-9]
+        - [0.8e-9, 1.2e-9, 1.8e-9, 2.4e-9, 3.0e-9, 3.3e-9]
   - name: gamma0 rho0 gold
-    base: ../pipeline.yaml
+    base: paper.yaml
     set:
       materials: [{name: gold_g0, rho0: 19320.0, c: 1593.0, s: 1.477, gamma: 2.05,
                    form: gamma_rho0}]
       geometry.metal: gold_g0
-      impact.scheme.energy: centred
-      impact.smoothing: 1.3
     zip:
       impact.v0: [3000.0]
-      impact.t_end: [1.55e-9]
+      impact.t_end: [6.32e-9]
