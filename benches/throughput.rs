@@ -20,7 +20,7 @@ use mesoshock::physics::material::Material;
 use mesoshock::physics::riemann::{RiemannSide, Vertex, solve_with_vertices};
 use mesoshock::sph::Vector;
 use mesoshock::sph::domain::{Axis, Domain, Wall};
-use mesoshock::sph::neighbourhood::{Neighbourhood, Point};
+use mesoshock::sph::neighbourhood::Neighbourhood;
 use mesoshock::sph::particles::{Materials, State};
 use mesoshock::sph::scheme::{ContactConfig, ContactSph, Order};
 use mesoshock::sph::solver::{Integrator, Solver};
@@ -291,17 +291,6 @@ fn main() {
     }
 }
 
-/// The Riemann side of point `p` with normal velocity `u`.
-fn side(p: &Point<3>, u: f64) -> RiemannSide {
-    RiemannSide {
-        rho: p.rho,
-        u,
-        p: p.p,
-        a: p.c,
-        b: p.b,
-    }
-}
-
 /// What the pair work alone would allow: the pairs per particle of the 1 M scene, and
 /// one thread's time per pair for (a) the Riemann solve alone, its inputs laid out in
 /// one array, and (b) the least a first-order pair needs (offset, distance, normal
@@ -315,24 +304,21 @@ fn pair_ceiling(sc: &Scene) {
         .expect("scene builds");
     let n = hood.n_real;
     let mut pairs: Vec<(u32, u32)> = Vec::new();
+    let mut sides: Vec<(RiemannSide, RiemannSide, Vertex, Vertex)> = Vec::new();
     for i in 0..n {
-        hood.for_each_forward_neighbour(i, |j, _, _, _| pairs.push((i as u32, j as u32)));
-    }
-    let per_particle = pairs.len() as f64 / n as f64;
-    let sides: Vec<(RiemannSide, RiemannSide, Vertex, Vertex)> = pairs
-        .iter()
-        .map(|&(i, j)| {
-            let (a, b) = (&hood.points[i as usize], &hood.points[j as usize]);
-            let dx = b.x - a.x;
-            let nrm = dx / dx.norm();
-            (
-                side(a, a.v.dot(&nrm)),
-                side(b, b.v.dot(&nrm)),
+        hood.for_each_forward_neighbour(i, |j, dx, r, _| {
+            pairs.push((i as u32, j as u32));
+            let (a, b) = (&hood.points[i], &hood.points[j]);
+            let nrm = dx / r;
+            sides.push((
+                a.riemann_side(a.v.dot(&nrm), a.p),
+                b.riemann_side(b.v.dot(&nrm), b.p),
                 a.vertex,
                 b.vertex,
-            )
-        })
-        .collect();
+            ));
+        });
+    }
+    let per_particle = pairs.len() as f64 / n as f64;
     let clock = Instant::now();
     let mut sum = 0.0;
     for (l, r, vl, vr) in std::hint::black_box(&sides) {
@@ -346,11 +332,16 @@ fn pair_ceiling(sc: &Scene) {
     for &(i, j) in std::hint::black_box(&pairs) {
         let (i, j) = (i as usize, j as usize);
         let (a, b) = (&hood.points[i], &hood.points[j]);
-        let dx = b.x - a.x;
+        let dx = hood.grid.displacement(&a.x, &b.x);
         let r = dx.norm();
         let nrm = dx / r;
         let (u_a, u_b) = (a.v.dot(&nrm), b.v.dot(&nrm));
-        let c = solve_with_vertices(&side(a, u_a), &side(b, u_b), &a.vertex, &b.vertex);
+        let c = solve_with_vertices(
+            &a.riemann_side(u_a, a.p),
+            &b.riemann_side(u_b, b.p),
+            &a.vertex,
+            &b.vertex,
+        );
         let w = WendlandC2::<3>::dw_dr(r, 0.5 * (a.d + b.d));
         let (wa, wb) = (w * b.vol, w * a.vol);
         acc[i].0 += 0.5 * (u_a - u_b) * wa;

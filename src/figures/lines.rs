@@ -164,9 +164,9 @@ fn legend_headroom(y: Range<f64>, panel: &Panel) -> Range<f64> {
     if panel.log_y {
         return y;
     }
-    let entries = panel.series.iter().filter(|s| !s.label.is_empty()).count();
+    // Every series has a legend entry (an empty one says "no data").
     let span = y.end - y.start;
-    y.start..y.end + 0.1 * entries as f64 * span
+    y.start..y.end + 0.1 * panel.series.len() as f64 * span
 }
 
 /// The font size (px) of a y axis description: 18, or smaller so that a long one (a

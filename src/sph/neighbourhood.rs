@@ -19,7 +19,7 @@ use super::{CHUNK, Matrix, Vector};
 /// lists of a step's first stage still hold at its second.
 pub const SKIN: f64 = 0.15;
 use crate::physics::kernel::WendlandC2;
-use crate::physics::riemann::Vertex;
+use crate::physics::riemann::{RiemannSide, Vertex};
 
 /// One point as its neighbours see it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,6 +43,21 @@ pub struct Point<const D: usize> {
     pub d: f64,
     /// The vertex offsets of the particle's two-shock curve, for the pair solver.
     pub vertex: Vertex,
+}
+
+impl<const D: usize> Point<D> {
+    /// This point as one side of a pair's Riemann problem, with normal velocity `u` and
+    /// pressure `p` (its own, or reconstructed to the contact point).
+    #[inline]
+    pub fn riemann_side(&self, u: f64, p: f64) -> RiemannSide {
+        RiemannSide {
+            rho: self.rho,
+            u,
+            p,
+            a: self.c,
+            b: self.b,
+        }
+    }
 }
 
 impl<const D: usize> Positioned<D> for Point<D> {

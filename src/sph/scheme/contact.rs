@@ -41,7 +41,7 @@
 use super::reconstruct::Limiter;
 use super::{PairSums, Rate, RateSummary, Scheme, in_chunks};
 use crate::physics::kernel::WendlandC2;
-use crate::physics::riemann::{Contact, RiemannSide, solve_with_vertices};
+use crate::physics::riemann::{Contact, solve_with_vertices};
 use crate::sph::Vector;
 use crate::sph::consistency::pair_factor;
 use crate::sph::neighbourhood::{Neighbourhood, Point};
@@ -166,21 +166,12 @@ impl ContactSph {
             u_l = ul0 + lim.limit(sa_u, slope_u) * frac_a;
             u_r = ur0 - lim.limit(sb_u, slope_u) * frac_b;
         }
-        let left = RiemannSide {
-            rho: pa.rho,
-            u: u_l,
-            p: p_l,
-            a: pa.c,
-            b: pa.b,
-        };
-        let right = RiemannSide {
-            rho: pb.rho,
-            u: u_r,
-            p: p_r,
-            a: pb.c,
-            b: pb.b,
-        };
-        solve_with_vertices(&left, &right, &pa.vertex, &pb.vertex)
+        solve_with_vertices(
+            &pa.riemann_side(u_l, p_l),
+            &pb.riemann_side(u_r, p_r),
+            &pa.vertex,
+            &pb.vertex,
+        )
     }
 }
 
