@@ -6,11 +6,13 @@
 # (t_end = t_contact + 3.3 ns, t_contact = L_f / (4160 + 2000) m/s: the shock runs at
 # 4160 m/s from the wall into water that comes at it at 2000 m/s), so all runs have the
 # same snapshots after contact; the analysis flags those a wave reflected from the wall
-# may have reached, and reads its headline numbers at the last clean one. The seed case
-# measures how much the length moves with the random sphere placement alone, which
-# sets what a 5 % change means.
+# may have reached, and reads its headline numbers at the last clean one; it also
+# writes each length's mean and sd over the clean snapshots that see the whole zone
+# (relaxation_length_D_<thr>_mean, _sd, _snapshots). The seed case places the spheres
+# three ways at each cross-section: how much the length moves with the placement alone
+# sets what a 5 % change means, and the mean over seeds is what to compare.
 #
-#   mesoshock study experiments/sensitivity.yaml   # about 90 min on 2 cores
+#   mesoshock study experiments/sensitivity.yaml   # about 2 h on 2 cores
 cases:
   - name: cross-section
     base: paper.yaml
@@ -22,5 +24,4 @@ cases:
       impact.t_end: [4.28e-9, 5.25e-9, 7.2e-9]
   - name: seed
     base: paper.yaml
-    set: {geometry.cross_section: 2.0e-6}
-    sweep: {geometry.seed: [1, 2, 3]}
+    sweep: {geometry.cross_section: [2.0e-6, 3.0e-6, 4.0e-6], geometry.seed: [1, 2, 3]}

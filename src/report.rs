@@ -266,7 +266,10 @@ fn slices<const D: usize>(src: &Sources, k: usize, centre: f64, stem: &Path) -> 
 
 /// The study's plot: relaxation length (in D) over the first swept parameter, one line
 /// per threshold, and per case where the study has several (a case may change more than
-/// the swept value: another material, another scheme); `dir/relaxation_length.{png,svg}`.
+/// the swept value: another material, another scheme); the top panel at each run's
+/// reference snapshot, the bottom one the mean over the snapshots that see the whole
+/// zone, which one snapshot's sphere-by-sphere noise moves less;
+/// `dir/relaxation_length.{png,svg}`.
 pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let Some(parameter) = summary.parameters.first() else {
         return Ok(vec![]);
@@ -277,66 +280,93 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
             cases.push(&r.case);
         }
     }
-    let several = cases.len() > 1;
-    let mut lines: Vec<Series> = vec![];
-    for c in summary
+    // The threshold columns, "relaxation_length_D_<threshold>", in summary order.
+    let thresholds: Vec<String> = summary
         .columns()
         .into_iter()
-        .filter(|c| c.starts_with("relaxation_length_D_") && !c.ends_with("_is_lower_bound"))
-    {
-        let y = summary.column(&c);
-        let bound = summary.column(&format!("{c}_is_lower_bound"));
-        for case in &cases {
-            let rows: Vec<usize> = (0..summary.rows.len())
-                .filter(|&k| summary.rows[k].case == *case)
-                .collect();
-            let lower_bounds: Vec<bool> = rows.iter().map(|&k| bound[k] == 1.0).collect();
-            let bounded = lower_bounds.contains(&true);
-            let x: Vec<f64> = rows
-                .iter()
-                .map(|&k| summary.rows[k].values[0].parse().unwrap_or(f64::NAN))
-                .collect();
-            // A case that does not sweep this parameter has nothing to draw here.
-            if !x.iter().any(|v| v.is_finite()) {
-                continue;
-            }
-            lines.push(Series {
-                label: format!(
-                    "{}|u_f - u_M| > {} v0{}",
-                    if several {
-                        format!("{case}: ")
-                    } else {
-                        String::new()
-                    },
-                    c.trim_start_matches("relaxation_length_D_"),
-                    if bounded {
-                        " (open circles: lower bounds)"
-                    } else {
-                        ""
-                    }
-                ),
-                x,
-                y: rows.iter().map(|&k| y[k]).collect(),
-                lower_bounds,
-            });
-        }
-    }
+        .filter_map(|c| {
+            let t = c.strip_prefix("relaxation_length_D_")?;
+            t.parse::<f64>().is_ok().then(|| t.to_string())
+        })
+        .collect();
+    let at_reference = thresholds
+        .iter()
+        .flat_map(|t| length_lines(summary, &cases, t, ""))
+        .collect();
+    let mean = thresholds
+        .iter()
+        .flat_map(|t| length_lines(summary, &cases, t, "_mean"))
+        .collect();
     let stem = dir.join("relaxation_length");
     line_panels_with(
         &stem,
         &format!("Relaxation length over {parameter}"),
         parameter,
-        &[Panel {
-            y_label: "relaxation length / D".into(),
-            series: lines,
-            log_y: false,
-        }],
+        &[
+            Panel {
+                y_label: "at the reference snapshot / D".into(),
+                series: at_reference,
+                log_y: false,
+            },
+            Panel {
+                y_label: "mean over the snapshots / D".into(),
+                series: mean,
+                log_y: false,
+            },
+        ],
         LineOptions {
             log_x: false,
             markers: true,
         },
     )?;
     Ok(vec![stem])
+}
+
+/// One line per case of column `relaxation_length_D_<threshold><suffix>` over the first
+/// swept parameter; the reference snapshot's lengths (no suffix) mark lower bounds.
+fn length_lines(summary: &Summary, cases: &[&str], threshold: &str, suffix: &str) -> Vec<Series> {
+    let column = format!("relaxation_length_D_{threshold}");
+    let y = summary.column(&format!("{column}{suffix}"));
+    let bound = summary.column(&format!("{column}_is_lower_bound"));
+    let several = cases.len() > 1;
+    let mut lines = vec![];
+    for case in cases {
+        let rows: Vec<usize> = (0..summary.rows.len())
+            .filter(|&k| summary.rows[k].case == *case)
+            .collect();
+        let lower_bounds: Vec<bool> = rows
+            .iter()
+            .map(|&k| suffix.is_empty() && bound[k] == 1.0)
+            .collect();
+        let bounded = lower_bounds.contains(&true);
+        let x: Vec<f64> = rows
+            .iter()
+            .map(|&k| summary.rows[k].values[0].parse().unwrap_or(f64::NAN))
+            .collect();
+        // A case that does not sweep this parameter has nothing to draw here.
+        if !x.iter().any(|v| v.is_finite()) {
+            continue;
+        }
+        lines.push(Series {
+            label: format!(
+                "{}|u_f - u_M| > {threshold} v0{}",
+                if several {
+                    format!("{case}: ")
+                } else {
+                    String::new()
+                },
+                if bounded {
+                    " (open circles: lower bounds)"
+                } else {
+                    ""
+                }
+            ),
+            x,
+            y: rows.iter().map(|&k| y[k]).collect(),
+            lower_bounds,
+        });
+    }
+    lines
 }
 
 /// A convergence study's charts: per case, one log-log panel per quantity of its error

@@ -87,6 +87,41 @@ impl SnapshotResult {
     }
 }
 
+/// A relaxation length over the snapshots that measure it: one snapshot's length moves
+/// by 15-30 % from the next as the zone's tail passes single spheres, so a steady
+/// zone's length is best read as the mean over every snapshot that sees all of it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ZoneSpread {
+    /// Mean, in D (NaN when no snapshot counts).
+    pub mean: f64,
+    /// Sample standard deviation, in D (NaN with fewer than two snapshots).
+    pub sd: f64,
+    /// How many snapshots count: those no reflected wave may have reached whose zone
+    /// for this threshold ends inside the shocked suspension (not a lower bound).
+    pub count: usize,
+}
+
+/// The spread of threshold `i`'s relaxation length over `snapshots`.
+pub fn zone_spread(snapshots: &[SnapshotResult], i: usize) -> ZoneSpread {
+    let lengths: Vec<f64> = snapshots
+        .iter()
+        .filter(|s| !s.reflected && !s.at_least[i] && s.lengths[i].is_finite())
+        .map(|s| s.lengths[i])
+        .collect();
+    let n = lengths.len();
+    let mean = lengths.iter().sum::<f64>() / n as f64;
+    let sd = if n > 1 {
+        (lengths.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+    } else {
+        f64::NAN
+    };
+    ZoneSpread {
+        mean: if n > 0 { mean } else { f64::NAN },
+        sd,
+        count: n,
+    }
+}
+
 /// Mean aspect ratio of the inclusions wholly behind and wholly ahead of `front` in
 /// `state` (NaN where there are none), against their shapes `initial` at t = 0.
 fn mean_shapes<const D: usize>(
@@ -162,7 +197,10 @@ pub struct ZoneLength {
 }
 
 /// How far behind `front` the slip |u_f - u_M| last exceeds `limit`, looking at bins
-/// between `back` and the front: 0 if it never does.
+/// between `back` and the front: 0 if it never does. The crossing is interpolated
+/// linearly between the last bin above the limit and the finite bin behind it, so the
+/// length is not rounded to the bin width (a quarter D is 15 % of the paper scene's
+/// L(0.1), three times the 5 % a sensitivity study asks to resolve).
 pub fn relaxation_length(
     x: &[f64],
     uf: &[f64],
@@ -171,17 +209,27 @@ pub fn relaxation_length(
     back: f64,
     limit: f64,
 ) -> ZoneLength {
-    let mut looked = (0..x.len()).filter(|&b| x[b] > back && x[b] <= front);
-    let first = looked.clone().next();
-    match looked.find(|&b| (uf[b] - um[b]).abs() > limit) {
-        Some(b) => ZoneLength {
-            length: front - x[b],
-            at_least: Some(b) == first,
-        },
-        None => ZoneLength {
+    let slip = |b: usize| (uf[b] - um[b]).abs();
+    let looked: Vec<usize> = (0..x.len())
+        .filter(|&b| x[b] > back && x[b] <= front)
+        .collect();
+    let Some(k) = looked.iter().position(|&b| slip(b) > limit) else {
+        return ZoneLength {
             length: 0.0,
             at_least: false,
-        },
+        };
+    };
+    let above = looked[k];
+    // The nearest finite bin behind it is at or below the limit (it was looked at
+    // first); with none, the zone reaches back to where the looking began.
+    let below = looked[..k].iter().rev().find(|&&b| slip(b).is_finite());
+    let crossing = match below {
+        Some(&b) => x[b] + (limit - slip(b)) / (slip(above) - slip(b)) * (x[above] - x[b]),
+        None => x[above],
+    };
+    ZoneLength {
+        length: front - crossing,
+        at_least: k == 0,
     }
 }
 
@@ -793,6 +841,17 @@ impl AnalysisStage {
                 numbers.push(("aspect_ratio_ahead".into(), s.shape_ahead));
             }
         }
+        if f.inclusions {
+            for (i, thr) in thresholds.iter().enumerate() {
+                let z = zone_spread(&f.snapshots, i);
+                numbers.push((format!("relaxation_length_D_{thr}_mean"), z.mean));
+                numbers.push((format!("relaxation_length_D_{thr}_sd"), z.sd));
+                numbers.push((
+                    format!("relaxation_length_D_{thr}_snapshots"),
+                    z.count as f64,
+                ));
+            }
+        }
         if let Some(e) = &f.errors {
             numbers.push(("l1_error_density".into(), e.density));
             numbers.push(("l1_error_velocity".into(), e.velocity));
@@ -962,6 +1021,20 @@ pub fn report(f: &Findings, thresholds: &[f64]) {
         }
         eprintln!("{line}");
     }
+    if f.inclusions {
+        let spreads: Vec<String> = thresholds
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let z = zone_spread(&f.snapshots, i);
+                format!("L({t}) = {:.2} +- {:.2} D over {}", z.mean, z.sd, z.count)
+            })
+            .collect();
+        eprintln!(
+            "  mean and sd over the clean snapshots that see the whole zone: {}",
+            spreads.join(", ")
+        );
+    }
 }
 
 impl Stage for AnalysisStage {
@@ -984,7 +1057,10 @@ impl Stage for AnalysisStage {
         //    phase's pressure behind the zone in a suspension; results
         //    are flagged from the first record whose wave's leading edge reaches the
         //    right wall (right_wall_reached_time), not only from the Hugoniots' time.
-        6
+        // 7: the relaxation length's threshold crossing is interpolated between bins
+        //    (it was the last bin above the threshold, rounded to the bin width); its
+        //    mean and sd over the clean snapshots that see the whole zone.
+        7
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");
@@ -1035,14 +1111,73 @@ mod tests {
             let z = relaxation_length(&x, &uf, &um, front, back, limit);
             (z.length, z.at_least)
         };
-        assert_eq!(zone(-1.0, 50.0), (1.5, false));
-        assert_eq!(zone(-1.0, 20.0), (2.5, false));
-        // Every bin looked at (x = 3, 4) exceeds the limit: only a lower bound.
-        assert_eq!(zone(2.5, 1.0), (1.5, true));
+        let close = |(a, a_least): (f64, bool), (b, b_least): (f64, bool)| {
+            assert!((a - b).abs() < 1e-12 && a_least == b_least, "{a} {b}");
+        };
+        // 50 is crossed between x = 2 (slip 30) and x = 3 (100): at 2 + 20 / 70.
+        close(zone(-1.0, 50.0), (4.5 - (2.0 + 20.0 / 70.0), false));
+        // 20 between x = 1 (5) and x = 2 (30): at 1 + 15 / 25.
+        close(zone(-1.0, 20.0), (4.5 - 1.6, false));
+        // Every bin looked at (x = 3, 4) exceeds the limit: only a lower bound, from
+        // the first bin looked at.
+        close(zone(2.5, 1.0), (1.5, true));
         assert_eq!(zone(-1.0, 1000.0), (0.0, false));
         // The slip exceeds 4 from x = 1 on: the zone starts in the first bin looked at.
-        assert_eq!(zone(0.5, 4.0), (3.5, true));
-        assert_eq!(zone(-1.0, 4.0), (3.5, false));
+        close(zone(0.5, 4.0), (3.5, true));
+        // Looking from x = 0 (slip 0), the crossing of 4 is at x = 0.8.
+        close(zone(-1.0, 4.0), (3.7, false));
+    }
+
+    #[test]
+    fn relaxation_length_of_an_exponential_slip_is_exact_at_any_bin_width() {
+        // Slip 0.3 v0 exp(-(front - x) / 1.5): it falls to 0.1 v0 at 1.5 ln 3 behind
+        // the front. Rounded to the bin, half a D would give 1.25 (-24 %); the linear
+        // interpolation between bin centres errs by a small part of a bin.
+        let (v0, decay, front) = (2000.0, 1.5, 10.0);
+        let exact = decay * 3.0_f64.ln();
+        for width in [0.05, 0.25, 0.5] {
+            let x: Vec<f64> = (0..(front / width) as usize)
+                .map(|b| (b as f64 + 0.5) * width)
+                .collect();
+            let uf: Vec<f64> = x
+                .iter()
+                .map(|x| -v0 + 0.3 * v0 * (-(front - x) / decay).exp())
+                .collect();
+            let um = vec![-v0; x.len()];
+            let z = relaxation_length(&x, &uf, &um, front, 0.0, 0.1 * v0);
+            assert!(!z.at_least);
+            assert!(
+                (z.length - exact).abs() < 0.01 * exact,
+                "bin {width}: {} against {exact}",
+                z.length
+            );
+        }
+    }
+
+    #[test]
+    fn zone_spread_counts_only_clean_snapshots_that_see_the_whole_zone() {
+        let snap = |l: f64, at_least: bool, reflected: bool| SnapshotResult {
+            lengths: vec![l],
+            at_least: vec![at_least],
+            reflected,
+            ..SnapshotResult::without_zone(0.0, 0.0, false, 1)
+        };
+        let snapshots = [
+            snap(f64::NAN, false, false), // before the contact
+            snap(1.0, true, false),       // the zone fills the shocked suspension
+            snap(2.0, false, false),
+            snap(3.0, false, false),
+            snap(4.0, false, false),
+            snap(9.0, false, true), // after a reflection
+        ];
+        let z = zone_spread(&snapshots, 0);
+        assert_eq!((z.mean, z.count), (3.0, 3));
+        assert!((z.sd - 1.0).abs() < 1e-12, "{}", z.sd);
+        let one = zone_spread(&snapshots[..3], 0);
+        assert_eq!((one.mean, one.count), (2.0, 1));
+        assert!(one.sd.is_nan());
+        let none = zone_spread(&snapshots[..2], 0);
+        assert!(none.mean.is_nan() && none.count == 0);
     }
 
     #[test]
