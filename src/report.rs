@@ -280,15 +280,7 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
             cases.push(&r.case);
         }
     }
-    // The threshold columns, "relaxation_length_D_<threshold>", in summary order.
-    let thresholds: Vec<String> = summary
-        .columns()
-        .into_iter()
-        .filter_map(|c| {
-            let t = c.strip_prefix("relaxation_length_D_")?;
-            t.parse::<f64>().is_ok().then(|| t.to_string())
-        })
-        .collect();
+    let thresholds = thresholds_of(&summary.columns());
     let at_reference = thresholds
         .iter()
         .flat_map(|t| length_lines(summary, &cases, t, ""))
@@ -320,6 +312,18 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
         },
     )?;
     Ok(vec![stem])
+}
+
+/// The thresholds of the length columns "relaxation_length_D_<threshold>", in column
+/// order; the columns derived from them (`_is_lower_bound`, `_mean`, ...) are not ones.
+fn thresholds_of(columns: &[String]) -> Vec<String> {
+    columns
+        .iter()
+        .filter_map(|c| {
+            let t = c.strip_prefix("relaxation_length_D_")?;
+            t.parse::<f64>().is_ok().then(|| t.to_string())
+        })
+        .collect()
 }
 
 /// One line per case of column `relaxation_length_D_<threshold><suffix>` over the first
@@ -437,5 +441,27 @@ fn quantity_label(q: &str) -> String {
             };
             format!("{} ({against})", name.replace('_', " "))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_the_length_columns_name_thresholds() {
+        let columns: Vec<String> = [
+            "relaxation_length_D_0.1",
+            "relaxation_length_D_0.1_is_lower_bound",
+            "relaxation_length_D_0.1_mean",
+            "relaxation_length_D_0.1_sd",
+            "relaxation_length_D_0.05",
+            "relaxation_length_D_0.05_snapshots",
+            "fluid_pressure_simulated",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        assert_eq!(thresholds_of(&columns), ["0.1", "0.05"]);
     }
 }
