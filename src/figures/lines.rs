@@ -145,6 +145,7 @@ impl Figure for LineFigure<'_> {
                 x_label,
                 options: self.options,
                 ticks: (Ticks::new(&x, log_x), Ticks::new(&y, panel.log_y)),
+                ranges: (x.clone(), y.clone()),
             };
             match (log_x, panel.log_y) {
                 (false, false) => draw.on(part, x.clone(), y),
@@ -186,6 +187,8 @@ struct PanelDraw<'a> {
     options: LineOptions,
     /// Tick label formats of the x and y axes.
     ticks: (Ticks, Ticks),
+    /// The x and y axis ranges, in data units.
+    ranges: (Range<f64>, Range<f64>),
 }
 
 impl PanelDraw<'_> {
@@ -271,9 +274,15 @@ impl PanelDraw<'_> {
             }
         }
         if !self.panel.series.is_empty() {
+            let corner = legend_corner(
+                self.panel,
+                &self.ranges,
+                (log_x, log_y),
+                chart.plotting_area().dim_in_pixel(),
+            );
             chart
                 .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
+                .position(corner.position())
                 .margin(10)
                 .label_font((FONT, 15))
                 .background_style(WHITE.mix(0.85))
@@ -283,6 +292,94 @@ impl PanelDraw<'_> {
         }
         Ok(())
     }
+}
+
+/// A corner of the plotting area for the legend.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Corner {
+    UpperRight,
+    LowerLeft,
+    UpperLeft,
+    LowerRight,
+}
+
+impl Corner {
+    /// Every corner, in order of preference when several are equally clear: upper
+    /// right first (linear panels leave room for it there), then lower left, which an
+    /// error falling with cost leaves empty.
+    const ALL: [Corner; 4] = [
+        Corner::UpperRight,
+        Corner::LowerLeft,
+        Corner::UpperLeft,
+        Corner::LowerRight,
+    ];
+
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Corner::UpperRight => SeriesLabelPosition::UpperRight,
+            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Corner::LowerRight => SeriesLabelPosition::LowerRight,
+        }
+    }
+
+    /// Whether (fx, fy), fractions of the plotting area from its lower left, lies in a
+    /// box `w` x `h` (fractions too) in this corner.
+    fn holds(self, (fx, fy): (f64, f64), (w, h): (f64, f64)) -> bool {
+        let right = matches!(self, Corner::UpperRight | Corner::LowerRight);
+        let upper = matches!(self, Corner::UpperRight | Corner::UpperLeft);
+        let in_x = if right { fx >= 1.0 - w } else { fx <= w };
+        let in_y = if upper { fy >= 1.0 - h } else { fy <= h };
+        in_x && in_y
+    }
+}
+
+/// The corner where the legend hides the least of the panel's lines: each line is
+/// sampled at its points and along its segments, and the legend's box estimated from
+/// its entries (about 20 px a row, 7.5 px a character of the 15 px font, its margin of
+/// 10 px) in a plotting area of `(width, height)` px.
+fn legend_corner(
+    panel: &Panel,
+    (x, y): &(Range<f64>, Range<f64>),
+    (log_x, log_y): (bool, bool),
+    (width, height): (u32, u32),
+) -> Corner {
+    let chars = panel
+        .series
+        .iter()
+        .map(|s| s.label.chars().count() + 10)
+        .max()
+        .unwrap_or(0);
+    let w = (10.0 + 24.0 + 10.0 + 7.5 * chars as f64 + 10.0) / width.max(1) as f64;
+    let h = (10.0 + 20.0 * panel.series.len() as f64 + 10.0) / height.max(1) as f64;
+    let along = |v: f64, r: &Range<f64>, log: bool| {
+        if log {
+            (v.log10() - r.start.log10()) / (r.end.log10() - r.start.log10())
+        } else {
+            (v - r.start) / (r.end - r.start)
+        }
+    };
+    let mut samples = vec![];
+    for series in &panel.series {
+        for run in runs(series, log_x, log_y) {
+            let run: Vec<(f64, f64)> = run
+                .iter()
+                .map(|&(px, py)| (along(px, x, log_x), along(py, y, log_y)))
+                .collect();
+            samples.extend(&run);
+            for pair in run.windows(2) {
+                let ((x0, y0), (x1, y1)) = (pair[0], pair[1]);
+                samples.extend((1..8).map(|k| {
+                    let t = k as f64 / 8.0;
+                    (x0 + t * (x1 - x0), y0 + t * (y1 - y0))
+                }));
+            }
+        }
+    }
+    Corner::ALL
+        .into_iter()
+        .min_by_key(|c| samples.iter().filter(|&&p| c.holds(p, (w, h))).count())
+        .unwrap_or(Corner::UpperRight)
 }
 
 /// Whether `v` can be drawn: finite, and positive on a log axis.
@@ -326,4 +423,45 @@ fn axis_range(values: impl Iterator<Item = f64>, log: bool, pad: bool) -> Range<
     let (lo, hi) = super::widen(lo, hi);
     let margin = if pad { 0.05 * (hi - lo) } else { 0.0 };
     (lo - margin)..(hi + margin)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn panel(y: &[f64]) -> Panel {
+        Panel {
+            y_label: "y".into(),
+            series: vec![Series {
+                label: "a line".into(),
+                x: (0..y.len()).map(|i| i as f64).collect(),
+                y: y.to_vec(),
+                lower_bounds: vec![],
+            }],
+            log_y: false,
+        }
+    }
+
+    #[test]
+    fn the_legend_goes_to_the_corner_the_lines_leave_free() {
+        let corner = |y: &[f64]| {
+            let ranges = (0.0..(y.len() - 1) as f64, 0.0..10.0);
+            legend_corner(&panel(y), &ranges, (false, false), (800, 200))
+        };
+        // A falling line leaves the upper right free, the first choice.
+        assert_eq!(corner(&[10.0, 5.0, 0.0]), Corner::UpperRight);
+        // A flat line along the top fills both upper corners.
+        assert_eq!(corner(&[10.0, 10.0, 10.0]), Corner::LowerLeft);
+        // A rising line fills the lower left and the upper right.
+        assert_eq!(corner(&[0.0, 5.0, 10.0]), Corner::UpperLeft);
+        // On a log axis the fractions are of decades: 1e-3 .. 1 over 1e-3 .. 1e1 sits
+        // low, leaving the upper right free.
+        let mut log = panel(&[1e-3, 1e-2, 1.0]);
+        log.log_y = true;
+        let ranges = (0.0..2.0, 1e-3..1e1);
+        assert_eq!(
+            legend_corner(&log, &ranges, (false, true), (800, 200)),
+            Corner::UpperRight
+        );
+    }
 }
