@@ -12,7 +12,7 @@
 # three ways at each cross-section: how much the length moves with the placement alone
 # sets what a 5 % change means, and the mean over seeds is what to compare.
 #
-#   mesoshock study experiments/sensitivity.yaml   # about 2 h on 2 cores
+#   mesoshock study experiments/sensitivity.yaml   # about 1.5 h on 2 cores
 cases:
   - name: cross-section
     base: paper.yaml
