@@ -197,7 +197,8 @@ pub struct ZoneLength {
 }
 
 /// How far behind `front` the slip |u_f - u_M| last exceeds `limit`, looking at bins
-/// between `back` and the front: 0 if it never does. The crossing is interpolated
+/// between `back` and the front: 0 if it never does, NaN if no bin lies there (the
+/// front has only just passed `back`: nothing is measured yet). The crossing is interpolated
 /// linearly between the last bin above the limit and the finite bin behind it, so the
 /// length is not rounded to the bin width (a quarter D is 15 % of the paper scene's
 /// L(0.1), three times the 5 % a sensitivity study asks to resolve).
@@ -213,6 +214,12 @@ pub fn relaxation_length(
     let looked: Vec<usize> = (0..x.len())
         .filter(|&b| x[b] > back && x[b] <= front)
         .collect();
+    if looked.is_empty() {
+        return ZoneLength {
+            length: f64::NAN,
+            at_least: false,
+        };
+    }
     let Some(k) = looked.iter().position(|&b| slip(b) > limit) else {
         return ZoneLength {
             length: 0.0,
@@ -1059,7 +1066,9 @@ impl Stage for AnalysisStage {
         //    right wall (right_wall_reached_time), not only from the Hugoniots' time.
         // 7: the relaxation length's threshold crossing is interpolated between bins
         //    (it was the last bin above the threshold, rounded to the bin width); its
-        //    mean and sd over the clean snapshots that see the whole zone.
+        //    mean and sd over the clean snapshots that see the whole zone; a snapshot
+        //    whose front has not yet passed contact + margin measures no length (NaN,
+        //    it was 0).
         7
     }
     fn params(&self) -> serde_yaml::Value {
@@ -1126,6 +1135,9 @@ mod tests {
         close(zone(0.5, 4.0), (3.5, true));
         // Looking from x = 0 (slip 0), the crossing of 4 is at x = 0.8.
         close(zone(-1.0, 4.0), (3.7, false));
+        // No bin between back and front: no measurement, not a zone of length 0.
+        let none = relaxation_length(&x, &uf, &um, front, 4.2, 1.0);
+        assert!(none.length.is_nan() && !none.at_least);
     }
 
     #[test]
