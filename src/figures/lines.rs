@@ -144,7 +144,6 @@ impl Figure for LineFigure<'_> {
                 panel,
                 x_label,
                 options: self.options,
-                ticks: (Ticks::new(&x, log_x), Ticks::new(&y, panel.log_y)),
                 ranges: (x.clone(), y.clone()),
             };
             match (log_x, panel.log_y) {
@@ -185,9 +184,8 @@ struct PanelDraw<'a> {
     /// X axis description, given to the bottom panel only.
     x_label: Option<&'a str>,
     options: LineOptions,
-    /// Tick label formats of the x and y axes.
-    ticks: (Ticks, Ticks),
-    /// The x and y axis ranges, in data units.
+    /// The x and y axis ranges, in data units (the tick labels' formats and the
+    /// legend's corner follow from them).
     ranges: (Range<f64>, Range<f64>),
 }
 
@@ -209,8 +207,13 @@ impl PanelDraw<'_> {
             .y_label_area_size(Y_LABEL_AREA)
             .build_cartesian_2d(x, y)
             .map_err(text)?;
-        let x_tick = |v: &f64| self.ticks.0.label(*v);
-        let y_tick = |v: &f64| self.ticks.1.label(*v);
+        let (log_x, log_y) = (self.options.log_x, self.panel.log_y);
+        let ticks = (
+            Ticks::new(&self.ranges.0, log_x),
+            Ticks::new(&self.ranges.1, log_y),
+        );
+        let x_tick = |v: &f64| ticks.0.label(*v);
+        let y_tick = |v: &f64| ticks.1.label(*v);
         let desc_size =
             desc_size_to_fit(&self.panel.y_label, chart.plotting_area().dim_in_pixel().1);
         let mut mesh = chart.configure_mesh();
@@ -225,7 +228,6 @@ impl PanelDraw<'_> {
         }
         mesh.draw().map_err(text)?;
 
-        let (log_x, log_y) = (self.options.log_x, self.panel.log_y);
         for (k, series) in self.panel.series.iter().enumerate() {
             let colour = COLOURS[k % COLOURS.len()];
             let line = colour.stroke_width(2);

@@ -109,17 +109,25 @@ pub fn zone_spread(snapshots: &[SnapshotResult], i: usize) -> ZoneSpread {
         .map(|s| s.lengths[i])
         .collect();
     let n = lengths.len();
+    // 0 / 0 with no snapshot: NaN, as documented.
     let mean = lengths.iter().sum::<f64>() / n as f64;
     let sd = if n > 1 {
         (lengths.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
     } else {
         f64::NAN
     };
-    ZoneSpread {
-        mean: if n > 0 { mean } else { f64::NAN },
-        sd,
-        count: n,
+    ZoneSpread { mean, sd, count: n }
+}
+
+/// Each threshold's [`zone_spread`] over the findings' snapshots, for the report and the
+/// output alike; none where the scene has no inclusions.
+fn zone_spreads(f: &Findings, thresholds: usize) -> Vec<ZoneSpread> {
+    if !f.inclusions {
+        return vec![];
     }
+    (0..thresholds)
+        .map(|i| zone_spread(&f.snapshots, i))
+        .collect()
 }
 
 /// Mean aspect ratio of the inclusions wholly behind and wholly ahead of `front` in
@@ -810,11 +818,17 @@ impl AnalysisStage {
             SceneKind::Column => column::findings(c, &self.params, &set, snapshot)?,
             SceneKind::ShockTube => tube::findings(c, &self.params, &set, snapshot)?,
         };
-        report(&f, &self.params.thresholds);
-        self.write(ctx, &f)
+        let spreads = zone_spreads(&f, self.params.thresholds.len());
+        report(&f, &self.params.thresholds, &spreads);
+        self.write(ctx, &f, &spreads)
     }
 
-    fn write(&self, ctx: &StageContext, f: &Findings) -> Result<(), String> {
+    fn write(
+        &self,
+        ctx: &StageContext,
+        f: &Findings,
+        spreads: &[ZoneSpread],
+    ) -> Result<(), String> {
         let thresholds = &self.params.thresholds;
         let (n, m) = (f.snapshots.len(), thresholds.len());
         let mut numbers: Vec<(String, f64)> = vec![];
@@ -848,16 +862,13 @@ impl AnalysisStage {
                 numbers.push(("aspect_ratio_ahead".into(), s.shape_ahead));
             }
         }
-        if f.inclusions {
-            for (i, thr) in thresholds.iter().enumerate() {
-                let z = zone_spread(&f.snapshots, i);
-                numbers.push((format!("relaxation_length_D_{thr}_mean"), z.mean));
-                numbers.push((format!("relaxation_length_D_{thr}_sd"), z.sd));
-                numbers.push((
-                    format!("relaxation_length_D_{thr}_snapshots"),
-                    z.count as f64,
-                ));
-            }
+        for (thr, z) in thresholds.iter().zip(spreads) {
+            numbers.push((format!("relaxation_length_D_{thr}_mean"), z.mean));
+            numbers.push((format!("relaxation_length_D_{thr}_sd"), z.sd));
+            numbers.push((
+                format!("relaxation_length_D_{thr}_snapshots"),
+                z.count as f64,
+            ));
         }
         if let Some(e) = &f.errors {
             numbers.push(("l1_error_density".into(), e.density));
@@ -976,8 +987,9 @@ pub(super) fn paper_note(c: &PipelineConfig, fluid_pressure: f64) -> Vec<(&'stat
     )]
 }
 
-/// Print the findings: each measured value beside its analytic one.
-pub fn report(f: &Findings, thresholds: &[f64]) {
+/// Print the findings: each measured value beside its analytic one, and each
+/// threshold's length over the snapshots (`spreads`, from [`zone_spreads`]).
+pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
     eprintln!("analysis: {}", f.summary);
     eprintln!(
         "  {:<56} {:>12} {:>12} {:>9}",
@@ -1028,14 +1040,11 @@ pub fn report(f: &Findings, thresholds: &[f64]) {
         }
         eprintln!("{line}");
     }
-    if f.inclusions {
+    if !spreads.is_empty() {
         let spreads: Vec<String> = thresholds
             .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                let z = zone_spread(&f.snapshots, i);
-                format!("L({t}) = {:.2} +- {:.2} D over {}", z.mean, z.sd, z.count)
-            })
+            .zip(spreads)
+            .map(|(t, z)| format!("L({t}) = {:.2} +- {:.2} D over {}", z.mean, z.sd, z.count))
             .collect();
         eprintln!(
             "  mean and sd over the clean snapshots that see the whole zone: {}",
