@@ -8,7 +8,9 @@
 //! a size sweep from 1e4 to 2e6 particles.
 //!
 //! `cargo bench --bench throughput` runs it all; `-- quick` a reduced version;
-//! `-- N` only the 1 M scene with N steps per row; `-- first` first order only.
+//! `-- N` only the 1 M scene (200 k with `quick`) with N steps per row; `-- first` first
+//! order only. The last column fingerprints the state after the timed steps, to check
+//! that an optimisation leaves the results bit for bit as they were.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -125,6 +127,8 @@ struct Row {
     /// Bytes per particle in use at the peak of the timed steps (the state, the
     /// solver, and every transient buffer of a step).
     peak: f64,
+    /// The state after the timed steps ([`fingerprint`]).
+    fingerprint: String,
 }
 
 impl Row {
@@ -189,8 +193,26 @@ fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
                 .map(|(name, b)| (name, b as f64 / n as f64))
                 .collect(),
             peak: peak as f64 / n as f64,
+            fingerprint: fingerprint(&state),
         }
     })
+}
+
+/// The first hex digits of a hash over the state's bits after the timed steps: equal
+/// for 1 and 2 threads, and unchanged by an optimisation that keeps the results bit
+/// for bit (compare against the printout of the build before it).
+fn fingerprint(state: &State<3>) -> String {
+    let p = &state.particles;
+    let mut h = blake3::Hasher::new();
+    for i in 0..p.len() {
+        for c in p.x[i].iter().chain(p.v[i].iter()) {
+            h.update(&c.to_le_bytes());
+        }
+        h.update(&p.rho[i].to_le_bytes());
+        h.update(&p.e_tot[i].to_le_bytes());
+    }
+    h.update(&state.t.to_le_bytes());
+    h.finalize().to_hex()[..12].to_string()
 }
 
 fn main() {
@@ -221,7 +243,7 @@ fn main() {
     );
     let sc = scene(big, PER_D);
     println!(
-        "{:>9} {:>6} {:>7} {:>16} {:>13} {:>14} {:>11} {:>10} {:>10}",
+        "{:>9} {:>6} {:>7} {:>16} {:>13} {:>14} {:>11} {:>10} {:>10}  state after",
         "particles",
         "order",
         "threads",
@@ -236,7 +258,7 @@ fn main() {
         for threads in [1, 2] {
             let r = measure(&sc, order, threads, steps);
             println!(
-                "{:>9} {:>6} {:>7} {:>16.3e} {:>12.1}% {:>13.1}% {:>10.1}% {:>10.0} {:>10.0}",
+                "{:>9} {:>6} {:>7} {:>16.3e} {:>12.1}% {:>13.1}% {:>10.1}% {:>10.0} {:>10.0}  {}",
                 r.n,
                 format!("{order:?}"),
                 threads,
@@ -245,7 +267,8 @@ fn main() {
                 100.0 * r.normalisation_share,
                 100.0 * r.pairs_share,
                 r.bytes(),
-                r.peak
+                r.peak,
+                r.fingerprint
             );
             if threads == 1 {
                 println!("#   bytes/particle: {}", r.parts_line());
