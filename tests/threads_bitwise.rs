@@ -10,6 +10,7 @@ use common::spheres::*;
 use common::*;
 use mesoshock::sph::neighbourhood::pair_chunk;
 use mesoshock::sph::scheme::{Limiter, Order};
+use mesoshock::sph::wide::{allow_wide_vectors, wide_vectors};
 
 /// The whole state after 30 steps (x, v, rho, e_tot of every particle) and every
 /// step's dt and wall exchange are bit-identical on one and two threads, at first and
@@ -71,5 +72,25 @@ fn resumed_solver_repeats_uninterrupted_run_bit_for_bit() {
         }
         assert_eq!(state.t.to_bits(), again.t.to_bits(), "{order:?} t");
         assert_same_bits(&state, &again, &format!("{order:?}"));
+    }
+}
+
+/// The pair loops' AVX2 twins (src/sph/wide.rs) give the portable loops' bits: 30
+/// steps with the wide path forbidden, then allowed, identical state and reports at
+/// first and second order. (Other tests of this binary may run meanwhile on either
+/// path: they get the same bits either way, which is what this test checks.) On a
+/// CPU without AVX2 both runs take the portable path, and the test says so.
+#[test]
+fn wide_vector_pair_loops_give_the_portable_bits() {
+    if !wide_vectors() {
+        println!("this CPU has no AVX2: both runs take the portable loops");
+    }
+    for order in [Order::First, Order::Second] {
+        allow_wide_vectors(false);
+        let (a, ra) = run_on(2, "portable", contact(order, Limiter::Minmod));
+        allow_wide_vectors(true);
+        let (b, rb) = run_on(2, "wide", contact(order, Limiter::Minmod));
+        assert_same_reports(&ra, &rb, &format!("{order:?}"));
+        assert_same_bits(&a, &b, &format!("{order:?}"));
     }
 }

@@ -48,6 +48,26 @@ fn refill<T: Copy>(v: &mut Vec<T>, items: impl ExactSizeIterator<Item = T>) {
     v.extend(items);
 }
 
+/// One particle's listed neighbours ([`ForwardLists::iter`]).
+pub enum Listed<'a> {
+    /// Offsets from particle i.
+    Narrow(usize, std::slice::Iter<'a, u16>),
+    /// Indices.
+    Wide(std::slice::Iter<'a, u32>),
+}
+
+impl Iterator for Listed<'_> {
+    type Item = usize;
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<usize> {
+        match self {
+            Listed::Narrow(i, offsets) => offsets.next().map(|&d| *i + d as usize),
+            Listed::Wide(indices) => indices.next().map(|&j| j as usize),
+        }
+    }
+}
+
 /// The forward lists of n real particles.
 #[derive(Clone, Debug, Default)]
 pub struct ForwardLists {
@@ -121,6 +141,23 @@ impl ForwardLists {
                     }
                 }
             });
+    }
+
+    /// The listed neighbours j > i of particle i, ascending, as an iterator: a loop
+    /// over it keeps its body in place (a closure called from both forms' loops would
+    /// be a call of its own).
+    #[inline(always)]
+    pub fn iter(&self, i: usize) -> Listed<'_> {
+        let start = if i.is_multiple_of(CHUNK) {
+            0
+        } else {
+            self.ends[i - 1] as usize
+        };
+        let end = self.ends[i] as usize;
+        match &self.chunks[i / CHUNK] {
+            ChunkLists::Narrow(v) => Listed::Narrow(i, v[start..end].iter()),
+            ChunkLists::Wide(v) => Listed::Wide(v[start..end].iter()),
+        }
     }
 
     /// `f(j)` for each listed neighbour j > i of particle i, ascending.

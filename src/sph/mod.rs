@@ -15,10 +15,12 @@ pub mod guard;
 pub mod lattice;
 pub mod neighbourhood;
 pub mod neighbours;
+pub mod pair_batch;
 pub mod particles;
 pub mod scheme;
 pub mod solver;
 pub mod timestep;
+pub mod wide;
 
 /// A D-dimensional vector of f64 (positions in m, velocities in m/s).
 pub type Vector<const D: usize> = nalgebra::SVector<f64, D>;

@@ -12,7 +12,9 @@ use super::domain::Domain;
 use super::forward_lists::ForwardLists;
 use super::guard::{Failure, ParticleFailure, first_failure};
 use super::neighbours::{CellGrid, Positioned};
+use super::pair_batch::{LANES, PairBatch};
 use super::particles::{Materials, Particles};
+use super::wide::wide_vectors;
 use super::{CHUNK, Matrix, Vector};
 
 /// Extra reach of the neighbour lists and ghosts, as a fraction of the support, so the
@@ -313,22 +315,102 @@ pub fn check_state<const D: usize>(
 
 /// The open per-particle sums of one pair chunk, particle i in slot (i - first) mod
 /// the ring's length ([`Neighbourhood::open_sums`]).
-struct OpenSums<T> {
+pub(crate) struct OpenSums<T> {
     slots: Vec<T>,
     first: usize,
     mask: usize,
 }
 
+/// What a pair chunk's batches go to ([`Neighbourhood::for_each_chunk_batch`]).
+pub trait PairVisitor<const D: usize> {
+    /// Take one batch of pairs.
+    fn batch(&mut self, batch: &PairBatch<D>);
+    /// Every pair of particle i has been handed over.
+    fn done(&mut self, i: usize);
+}
+
+/// The moment sums of one pair chunk ([`Neighbourhood::compute_normalisers`]).
+struct NormaliserVisitor<'a, const D: usize> {
+    hood: &'a Neighbourhood<D>,
+    acc: OpenSums<Normaliser<D>>,
+    lanes: Box<NormaliserLanes<D>>,
+    first: usize,
+    out: &'a mut [Symmetric<D>],
+}
+
+impl<const D: usize> PairVisitor<D> for NormaliserVisitor<'_, D> {
+    #[inline(always)]
+    fn batch(&mut self, batch: &PairBatch<D>) {
+        let s = &mut self.lanes;
+        s.fill(self.hood, batch);
+        // n (x) n is the same from both ends; each end weighs the other's volume. The
+        // lower end's sums stay local over the batch (j > i: no lane touches them).
+        let i = batch.i;
+        let mut low = *self.acc.at(i);
+        for k in 0..batch.len {
+            let n = batch.normal(k);
+            if batch.ends[k].low() {
+                low.add(&n, s.w_i[k]);
+            }
+            if batch.ends[k].high() {
+                self.acc.at(batch.j[k]).add(&n, s.w_j[k]);
+            }
+        }
+        *self.acc.at(i) = low;
+    }
+
+    #[inline(always)]
+    fn done(&mut self, i: usize) {
+        self.out[i - self.first] = self.acc.take(i).finish();
+    }
+}
+
+/// One batch's moment weights w = V r |W'| for each end ([`Neighbourhood::compute_normalisers`]).
+struct NormaliserLanes<const D: usize> {
+    vol_j: [f64; LANES],
+    /// Weight at end i (the other's volume V_j).
+    w_i: [f64; LANES],
+    /// Weight at end j (V_i).
+    w_j: [f64; LANES],
+}
+
+impl<const D: usize> Default for NormaliserLanes<D> {
+    fn default() -> Self {
+        Self {
+            vol_j: [0.0; LANES],
+            w_i: [0.0; LANES],
+            w_j: [0.0; LANES],
+        }
+    }
+}
+
+impl<const D: usize> NormaliserLanes<D> {
+    /// The weights of every lane of `batch`: a loop without branches, vectorised.
+    #[inline(always)]
+    fn fill(&mut self, hood: &Neighbourhood<D>, batch: &PairBatch<D>) {
+        for k in 0..batch.len {
+            self.vol_j[k] = hood.points[batch.j[k]].vol;
+        }
+        let vol_i = hood.points[batch.i].vol;
+        for k in 0..LANES {
+            let (r, h) = (batch.r[k], batch.h[k]);
+            let w = -WendlandC2::<D>::dw_dr(r, h) * r;
+            self.w_i[k] = w * self.vol_j[k];
+            self.w_j[k] = w * vol_i;
+        }
+    }
+}
+
 impl<T: Default> OpenSums<T> {
     /// Particle i's sums.
     #[inline]
-    fn at(&mut self, i: usize) -> &mut T {
+    pub(crate) fn at(&mut self, i: usize) -> &mut T {
         &mut self.slots[(i - self.first) & self.mask]
     }
 
     /// Particle i's finished sums, its slot emptied for the particle that reuses it.
     #[inline]
-    fn take(&mut self, i: usize) -> T {
+    pub(crate) fn take(&mut self, i: usize) -> T {
         std::mem::take(self.at(i))
     }
 }
@@ -555,7 +637,7 @@ impl<const D: usize> Neighbourhood<D> {
 
     /// Visit the forward neighbours j > i of real particle i that lie within the pair
     /// support alpha (d_i + d_j) / 2: `f(j, x_j - x_i, r, h_ij)`, in a fixed order.
-    #[inline]
+    #[inline(always)]
     pub fn for_each_forward_neighbour(
         &self,
         i: usize,
@@ -563,15 +645,21 @@ impl<const D: usize> Neighbourhood<D> {
     ) {
         let pi = &self.points[i];
         self.lists.for_each(i, |j| {
-            let pj = &self.points[j];
-            let dx = self.grid.displacement(&pi.x, &pj.x);
-            let h = 0.5 * (pi.d + pj.d);
-            let support = WendlandC2::<D>::support(h);
-            let r2 = dx.norm_squared();
-            if r2 < support * support {
-                f(j, dx, r2.sqrt(), h);
+            if let Some((dx, r, h)) = self.within_support(pi, j) {
+                f(j, dx, r, h);
             }
         });
+    }
+
+    /// (x_j - x_i, r, h_ij) when point j lies within the pair support of `pi`.
+    #[inline(always)]
+    fn within_support(&self, pi: &Point<D>, j: usize) -> Option<(Vector<D>, f64, f64)> {
+        let pj = &self.points[j];
+        let dx = self.grid.displacement(&pi.x, &pj.x);
+        let h = 0.5 * (pi.d + pj.d);
+        let support = WendlandC2::<D>::support(h);
+        let r2 = dx.norm_squared();
+        (r2 < support * support).then(|| (dx, r2.sqrt(), h))
     }
 
     /// Visit every pair that touches the real particles first..end (one pair chunk,
@@ -623,6 +711,63 @@ impl<const D: usize> Neighbourhood<D> {
                 f(state, i, j, dx, r, h, ends);
             });
             done(state, i);
+        }
+    }
+
+    /// [`Self::for_each_chunk_pair_closing`], the pairs handed over in batches that
+    /// share their lower end ([`PairBatch`]): `visitor.batch` for each batch in pair
+    /// order (a particle's list of more than [`super::pair_batch::LANES`] pairs comes
+    /// as several), and `visitor.done(i)` after the last batch holding a pair of i.
+    /// No closure on the way: everything inlines into the caller, so a caller compiled
+    /// for wider vectors ([`super::wide`]) runs the lane loops with them.
+    #[inline(always)]
+    pub fn for_each_chunk_batch(
+        &self,
+        first: usize,
+        end: usize,
+        visitor: &mut impl PairVisitor<D>,
+    ) {
+        let mut batch = PairBatch::<D>::default();
+        for &i in &self.halo[first / self.pair_chunk] {
+            self.batch_list(i as usize, &mut batch, visitor, |j| {
+                (j >= first && j < end).then_some(Ends::High)
+            });
+        }
+        for i in first..end {
+            self.batch_list(i, &mut batch, visitor, |j| {
+                Some(if j < end { Ends::Both } else { Ends::Low })
+            });
+            visitor.done(i);
+        }
+    }
+
+    /// The pairs of particle i's forward list within support whose upper end `inside`
+    /// admits, in batches to `visitor`.
+    #[inline(always)]
+    fn batch_list(
+        &self,
+        i: usize,
+        batch: &mut PairBatch<D>,
+        visitor: &mut impl PairVisitor<D>,
+        inside: impl Fn(usize) -> Option<Ends>,
+    ) {
+        batch.i = i;
+        batch.len = 0;
+        let pi = &self.points[i];
+        for j in self.lists.iter(i) {
+            let Some((dx, r, h)) = self.within_support(pi, j) else {
+                continue;
+            };
+            if let Some(ends) = inside(j) {
+                if batch.is_full() {
+                    visitor.batch(batch);
+                    batch.len = 0;
+                }
+                batch.push(j, &dx, r, h, ends);
+            }
+        }
+        if batch.len > 0 {
+            visitor.batch(batch);
         }
     }
 
@@ -695,26 +840,17 @@ impl<const D: usize> Neighbourhood<D> {
         let mut normalisers = std::mem::take(&mut self.normalisers);
         clear_to_fit(&mut normalisers, self.points.capacity());
         normalisers.resize(self.points.len(), Symmetric::default());
+        let wide = wide_vectors();
         self.in_pair_chunks(&mut normalisers[..n], |first, out| {
-            let mut acc = self.open_sums::<Normaliser<D>>(first, out.len());
-            self.for_each_chunk_pair_closing(
-                first,
-                first + out.len(),
-                &mut acc,
-                |acc, i, j, dx, r, h, ends| {
-                    // n (x) n is the same from both ends; each end weighs the other's
-                    // volume.
-                    let n = dx / r;
-                    let w = -WendlandC2::<D>::dw_dr(r, h) * r;
-                    if ends.low() {
-                        acc.at(i).add(&n, w * self.points[j].vol);
-                    }
-                    if ends.high() {
-                        acc.at(j).add(&n, w * self.points[i].vol);
-                    }
-                },
-                |acc, i| out[i - first] = acc.take(i).finish(),
-            );
+            if wide {
+                // SAFETY: `wide_vectors` found AVX2 on this CPU.
+                #[allow(unused_unsafe)]
+                unsafe {
+                    self.chunk_normalisers_wide(first, out)
+                }
+            } else {
+                self.chunk_normalisers(first, out)
+            }
         });
         for (k, ghost) in self.ghosts.iter().enumerate() {
             let plane = self.ghost_plane(n + k);
@@ -722,6 +858,26 @@ impl<const D: usize> Neighbourhood<D> {
             normalisers[n + k] = Symmetric::from_matrix(&plane.mirror_tensor(&source));
         }
         self.normalisers = normalisers;
+    }
+
+    /// [`Self::chunk_normalisers`] compiled for AVX2 ([`super::wide`]): the same bits.
+    #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2"))]
+    fn chunk_normalisers_wide(&self, first: usize, out: &mut [Symmetric<D>]) {
+        self.chunk_normalisers(first, out)
+    }
+
+    /// The consistency tensors of the particles first..first + out.len() (one pair
+    /// chunk); inlined into its callers, so the wide twin compiles it for AVX2.
+    #[inline(always)]
+    fn chunk_normalisers(&self, first: usize, out: &mut [Symmetric<D>]) {
+        let mut visitor = NormaliserVisitor {
+            hood: self,
+            acc: self.open_sums::<Normaliser<D>>(first, out.len()),
+            lanes: Box::default(),
+            first,
+            out,
+        };
+        self.for_each_chunk_batch(first, first + visitor.out.len(), &mut visitor);
     }
 
     /// The corrected gradients of the particles first..first + out.len(), from one
@@ -764,7 +920,7 @@ impl<const D: usize> Neighbourhood<D> {
     /// `reach_ahead` particles ahead, so a ring of a power of two past that reach holds
     /// every open one: a fixed few MB a thread instead of a slot for every particle of
     /// the chunk. The sums are added in the same order either way.
-    fn open_sums<T: Clone + Default>(&self, first: usize, len: usize) -> OpenSums<T> {
+    pub(crate) fn open_sums<T: Clone + Default>(&self, first: usize, len: usize) -> OpenSums<T> {
         let slots = (self.reach_ahead + 1)
             .next_power_of_two()
             .min(len.next_power_of_two());

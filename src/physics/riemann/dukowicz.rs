@@ -27,7 +27,7 @@ impl PairSolver for Dukowicz {
 
 /// |y| y, the signed square.
 #[inline]
-fn signed_square(y: f64) -> f64 {
+pub(super) fn signed_square(y: f64) -> f64 {
     y.abs() * y
 }
 
@@ -129,17 +129,21 @@ fn two_shock(l: &RiemannSide, r: &RiemannSide, v_l: &Vertex, v_r: &Vertex) -> Co
 }
 
 /// The root of a t^2 + b t + c where the quadratic increases (2 a t + b > 0),
-/// without cancellation; linear when a vanishes.
+/// without cancellation; linear when a vanishes. Every candidate is computed and one
+/// selected, so the batch solver ([`super::lanes`]) vectorises it with the same bits.
 #[inline]
-fn increasing_root(a: f64, b: f64, c: f64) -> f64 {
+pub(super) fn increasing_root(a: f64, b: f64, c: f64) -> f64 {
     let sq = (b * b - 4.0 * a * c).max(0.0).sqrt();
+    let den = b + sq;
+    let from_above = if den > 0.0 { -2.0 * c / den } else { 0.0 };
+    let quadratic = (-b + sq) / (2.0 * a);
+    let linear = -c / b;
     if b >= 0.0 {
-        let den = b + sq;
-        if den > 0.0 { -2.0 * c / den } else { 0.0 }
+        from_above
     } else if a != 0.0 {
-        (-b + sq) / (2.0 * a)
+        quadratic
     } else {
-        -c / b
+        linear
     }
 }
 

@@ -5,6 +5,7 @@
 
 mod acoustic;
 mod dukowicz;
+pub mod lanes;
 
 pub use acoustic::Acoustic;
 pub use dukowicz::{Dukowicz, Vertex, solve_with_vertices};

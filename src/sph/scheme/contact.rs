@@ -41,10 +41,13 @@
 use super::reconstruct::Limiter;
 use super::{PairSums, Rate, RateSummary, Scheme, in_chunks};
 use crate::physics::kernel::WendlandC2;
-use crate::physics::riemann::{Contact, solve_with_vertices};
+use crate::physics::riemann::lanes::{ContactLanes, SideLanes, two_shock_lanes};
+use crate::physics::riemann::solve_with_vertices;
 use crate::sph::Vector;
-use crate::sph::consistency::pair_factor;
-use crate::sph::neighbourhood::{Neighbourhood, Point};
+use crate::sph::consistency::{Symmetric, pair_factor};
+use crate::sph::neighbourhood::{Neighbourhood, OpenSums, PairVisitor, Point};
+use crate::sph::pair_batch::{LANES, PairBatch};
+use crate::sph::wide::wide_vectors;
 
 /// Spatial order of the states fed to the pair solver.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -129,11 +132,13 @@ impl ContactSph {
         Self { config }
     }
 
-    /// The Riemann problem of the pair (a, b), a < b, along n from a to b, with normal
-    /// velocities `u_a`, `u_b`.
+    /// The states of the pair (a, b), a < b, at the contact point, along n from a to
+    /// b: (u_a, p_a, u_b, p_b) from the normal velocities `u_a`, `u_b` and the
+    /// pressures, reconstructed with limited slopes at second order (unless the shock
+    /// switch holds the pair at first order), as they are at first order.
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    fn solve<const D: usize>(
+    fn contact_states<const D: usize>(
         &self,
         hood: &Neighbourhood<D>,
         a: usize,
@@ -142,7 +147,7 @@ impl ContactSph {
         r: f64,
         u_a: f64,
         u_b: f64,
-    ) -> Contact {
+    ) -> [f64; 4] {
         let pa: &Point<D> = &hood.points[a];
         let pb: &Point<D> = &hood.points[b];
         let mut u_l = u_a;
@@ -166,12 +171,117 @@ impl ContactSph {
             u_l = ul0 + lim.limit(sa_u, slope_u) * frac_a;
             u_r = ur0 - lim.limit(sb_u, slope_u) * frac_b;
         }
-        solve_with_vertices(
-            &pa.riemann_side(u_l, p_l),
-            &pb.riemann_side(u_r, p_r),
-            &pa.vertex,
-            &pb.vertex,
-        )
+        [u_l, p_l, u_r, p_r]
+    }
+
+    /// Every lane's pair quantities of `batch` into `s`: the unit normal, both normal
+    /// velocities, the contact solution, W' (times the pair factor) and the closing
+    /// time. The loops over all lanes carry no branch and no indexed load, so they
+    /// vectorise; each lane's numbers are those of the pair computed alone.
+    #[inline(always)]
+    fn pair_lanes<const D: usize>(
+        &self,
+        hood: &Neighbourhood<D>,
+        batch: &PairBatch<D>,
+        s: &mut Lanes<D>,
+    ) {
+        let (i, len) = (batch.i, batch.len);
+        let pi = &hood.points[i];
+        let normalise = self.config.normalise;
+        let mut acoustic = pi.b <= 0.0;
+        for k in 0..len {
+            let pj = &hood.points[batch.j[k]];
+            for c in 0..D {
+                s.v_j[c][k] = pj.v[c];
+            }
+            s.right.rho[k] = pj.rho;
+            s.right.p[k] = pj.p;
+            s.right.b[k] = pj.b;
+            s.right.du[k] = pj.vertex.du;
+            s.right.dp[k] = pj.vertex.dp;
+            acoustic |= pj.b <= 0.0;
+            if normalise {
+                s.b_j[k] = hood.normalisers[batch.j[k]];
+            }
+        }
+        s.left.rho = [pi.rho; LANES];
+        s.left.p = [pi.p; LANES];
+        s.left.b = [pi.b; LANES];
+        s.left.du = [pi.vertex.du; LANES];
+        s.left.dp = [pi.vertex.dp; LANES];
+        for k in 0..LANES {
+            let n = Vector::<D>::from_fn(|c, _| batch.dx[c][k] / batch.r[k]);
+            let v_j = Vector::<D>::from_fn(|c, _| s.v_j[c][k]);
+            for c in 0..D {
+                s.n[c][k] = n[c];
+            }
+            s.u_i[k] = pi.v.dot(&n);
+            s.u_j[k] = v_j.dot(&n);
+            s.left.u[k] = s.u_i[k];
+            s.right.u[k] = s.u_j[k];
+            s.closing[k] = PairSums::<D>::closing_time(s.u_i[k] - s.u_j[k], batch.r[k]);
+            s.w[k] = WendlandC2::<D>::dw_dr(batch.r[k], batch.h[k]);
+        }
+        if self.config.order == Order::Second {
+            for k in 0..len {
+                let n = Vector::<D>::from_fn(|c, _| s.n[c][k]);
+                let [u_l, p_l, u_r, p_r] =
+                    self.contact_states(hood, i, batch.j[k], &n, batch.r[k], s.u_i[k], s.u_j[k]);
+                (s.left.u[k], s.left.p[k], s.right.u[k], s.right.p[k]) = (u_l, p_l, u_r, p_r);
+            }
+        }
+        two_shock_lanes(&s.left, &s.right, &mut s.contact);
+        if acoustic {
+            // The solver's fallback for a side without a Hugoniot slope, lane by lane.
+            for k in 0..len {
+                let pj = &hood.points[batch.j[k]];
+                let c = solve_with_vertices(
+                    &pi.riemann_side(s.left.u[k], s.left.p[k]),
+                    &pj.riemann_side(s.right.u[k], s.right.p[k]),
+                    &pi.vertex,
+                    &pj.vertex,
+                );
+                (s.contact.u_star[k], s.contact.p_star[k]) = (c.u_star, c.p_star);
+            }
+        }
+        if normalise {
+            let b_i = hood.normalisers[i];
+            for k in 0..LANES {
+                let n = Vector::<D>::from_fn(|c, _| s.n[c][k]);
+                s.w[k] *= pair_factor(&b_i, &s.b_j[k], &n);
+            }
+        }
+    }
+}
+
+/// One batch's lane-by-lane quantities ([`ContactSph::pair_lanes`]).
+struct Lanes<const D: usize> {
+    v_j: [[f64; LANES]; D],
+    b_j: [Symmetric<D>; LANES],
+    n: [[f64; LANES]; D],
+    u_i: [f64; LANES],
+    u_j: [f64; LANES],
+    left: SideLanes,
+    right: SideLanes,
+    contact: ContactLanes,
+    w: [f64; LANES],
+    closing: [f64; LANES],
+}
+
+impl<const D: usize> Default for Lanes<D> {
+    fn default() -> Self {
+        Self {
+            v_j: [[0.0; LANES]; D],
+            b_j: [Symmetric::default(); LANES],
+            n: [[0.0; LANES]; D],
+            u_i: [0.0; LANES],
+            u_j: [0.0; LANES],
+            left: SideLanes::default(),
+            right: SideLanes::default(),
+            contact: ContactLanes::default(),
+            w: [0.0; LANES],
+            closing: [0.0; LANES],
+        }
     }
 }
 
@@ -192,8 +302,17 @@ impl<const D: usize> Scheme<D> for ContactSph {
     }
 
     fn rates(&self, hood: &Neighbourhood<D>, m: &[f64], out: &mut [Rate<D>]) -> RateSummary<D> {
+        let wide = wide_vectors();
         in_chunks(hood, out, |first, chunk| {
-            self.chunk_rates(hood, m, first, chunk)
+            if wide {
+                // SAFETY: `wide_vectors` found AVX2 on this CPU.
+                #[allow(unused_unsafe)]
+                unsafe {
+                    self.chunk_rates_wide(hood, m, first, chunk)
+                }
+            } else {
+                self.chunk_rates(hood, m, first, chunk)
+            }
         })
     }
 }
@@ -257,11 +376,27 @@ impl<const D: usize> PairSums<D> {
 }
 
 impl ContactSph {
+    /// [`Self::chunk_rates`] compiled for AVX2 ([`crate::sph::wide`]): the same bits.
+    #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2"))]
+    fn chunk_rates_wide<const D: usize>(
+        &self,
+        hood: &Neighbourhood<D>,
+        m: &[f64],
+        first: usize,
+        out: &mut [Rate<D>],
+    ) -> RateSummary<D> {
+        self.chunk_rates(hood, m, first, out)
+    }
+
     /// Rates of particles first..first + out.len() (one pair chunk). A pair with both
     /// ends in this chunk is solved once and read from both ends; a pair reaching into
     /// another chunk is solved here and again by that chunk, in the same canonical
     /// orientation (lower index on the left), so both ends see the same bits. Which
-    /// pairs are shared depends on the particle count's fixed chunking only.
+    /// pairs are shared depends on the particle count's fixed chunking only. The pairs
+    /// come in batches of one particle's list ([`PairBatch`]), solved lane by lane, and
+    /// their terms are added to the sums in pair order. Inlined into its callers, so
+    /// [`Self::chunk_rates_wide`] compiles it for AVX2.
+    #[inline(always)]
     fn chunk_rates<const D: usize>(
         &self,
         hood: &Neighbourhood<D>,
@@ -269,54 +404,88 @@ impl ContactSph {
         first: usize,
         out: &mut [Rate<D>],
     ) -> RateSummary<D> {
-        let n_real = hood.n_real;
-        let end = first + out.len();
-        let normalise = self.config.normalise;
-        let centred = self.config.density_rate == DensityRate::Centred;
-        let split = self.config.energy;
-        let mut acc = vec![PairSums::<D>::default(); out.len()];
-        let mut summary = RateSummary::default();
-        hood.for_each_chunk_pair(first, end, |i, j, dx, r, h, ends| {
-            let n = dx / r;
-            let (pi, pj) = (&hood.points[i], &hood.points[j]);
-            let (u_i, u_j) = (pi.v.dot(&n), pj.v.dot(&n));
-            let Contact { u_star, p_star } = self.solve(hood, i, j, &n, r, u_i, u_j);
-            let mut w = WendlandC2::<D>::dw_dr(r, h);
-            if normalise {
-                w *= pair_factor(&hood.normalisers[i], &hood.normalisers[j], &n);
-            }
-            let closing_dt = PairSums::<D>::closing_time(u_i - u_j, r);
+        let mut visitor = RatesVisitor {
+            scheme: self,
+            hood,
+            m,
+            centred: self.config.density_rate == DensityRate::Centred,
+            acc: hood.open_sums::<PairSums<D>>(first, out.len()),
+            summary: RateSummary::default(),
+            lanes: Box::default(),
+            first,
+            out,
+        };
+        hood.for_each_chunk_batch(first, first + visitor.out.len(), &mut visitor);
+        visitor.summary
+    }
+}
+
+/// The rate sums of one pair chunk ([`ContactSph::chunk_rates`]).
+struct RatesVisitor<'a, const D: usize> {
+    scheme: &'a ContactSph,
+    hood: &'a Neighbourhood<D>,
+    m: &'a [f64],
+    centred: bool,
+    acc: OpenSums<PairSums<D>>,
+    summary: RateSummary<D>,
+    lanes: Box<Lanes<D>>,
+    first: usize,
+    out: &'a mut [Rate<D>],
+}
+
+impl<const D: usize> PairVisitor<D> for RatesVisitor<'_, D> {
+    #[inline(always)]
+    fn batch(&mut self, batch: &PairBatch<D>) {
+        let (hood, centred, split) = (self.hood, self.centred, self.scheme.config.energy);
+        let s = &mut self.lanes;
+        self.scheme.pair_lanes(hood, batch, s);
+        let i = batch.i;
+        let pi = &hood.points[i];
+        // The lower end's sums stay local over the batch (j > i: no lane touches them).
+        let mut low = *self.acc.at(i);
+        for k in 0..batch.len {
+            let j = batch.j[k];
+            let pj = &hood.points[j];
+            let n = Vector::<D>::from_fn(|c, _| s.n[c][k]);
+            let (u_star, p_star) = (s.contact.u_star[k], s.contact.p_star[k]);
+            let (w, closing_dt) = (s.w[k], s.closing[k]);
             let end_i = End {
-                u_me: u_i,
-                u_other: u_j,
+                u_me: s.u_i[k],
+                u_other: s.u_j[k],
                 u_star,
                 p_star,
             };
+            let ends = batch.ends[k];
             if ends.low() {
                 let wv = w * pj.vol;
-                acc[i - first].add(pi, &n, end_i, wv, closing_dt, centred, split);
-                if j >= n_real {
-                    let side = hood.ghosts[j - n_real].side as usize;
-                    let k = 2.0 * m[i] / pi.rho * w * pj.vol;
-                    summary.walls.force[side] += n * (k * p_star);
-                    summary.walls.power[side] += k * p_star * u_star;
+                low.add(pi, &n, end_i, wv, closing_dt, centred, split);
+                if j >= hood.n_real {
+                    let side = hood.ghosts[j - hood.n_real].side as usize;
+                    let k = 2.0 * self.m[i] / pi.rho * w * pj.vol;
+                    self.summary.walls.force[side] += n * (k * p_star);
+                    self.summary.walls.power[side] += k * p_star * u_star;
                 }
             }
             if ends.high() {
                 let wv = w * pi.vol;
                 let end_j = end_i.flipped();
-                acc[j - first].add(pj, &(-n), end_j, wv, closing_dt, centred, split);
+                self.acc
+                    .at(j)
+                    .add(pj, &(-n), end_j, wv, closing_dt, centred, split);
             }
-        });
-        for (k, (rate, a)) in out.iter_mut().zip(&acc).enumerate() {
-            let i = first + k;
-            let pi = &hood.points[i];
-            let two_over_rho = 2.0 / pi.rho;
-            rate.drho = -2.0 * pi.rho * a.drho;
-            rate.dv = a.dv * two_over_rho;
-            rate.de = a.de * two_over_rho;
-            a.tighten(&mut summary, i, pi, rate.drho, hood.smoothing.0);
         }
-        summary
+        *self.acc.at(i) = low;
+    }
+
+    #[inline(always)]
+    fn done(&mut self, i: usize) {
+        let a = self.acc.take(i);
+        let pi = &self.hood.points[i];
+        let rate = &mut self.out[i - self.first];
+        let two_over_rho = 2.0 / pi.rho;
+        rate.drho = -2.0 * pi.rho * a.drho;
+        rate.dv = a.dv * two_over_rho;
+        rate.de = a.de * two_over_rho;
+        a.tighten(&mut self.summary, i, pi, rate.drho, self.hood.smoothing.0);
     }
 }

@@ -1,0 +1,207 @@
+//! The two-shock solver over a batch of pairs at once, lane by lane, for the pair loops:
+//! the same arithmetic as [`super::solve_with_vertices`], operation for operation, with
+//! each branch turned into a select, so the compiler can run the lanes as SIMD vectors
+//! and every lane still gives the scalar solver's bits (`lanes_match_the_scalar_solver`).
+//! A pair with a side of B <= 0 (the acoustic fallback) is left to the caller.
+
+use super::dukowicz::{increasing_root, signed_square};
+
+/// Pairs per batch: a particle's forward list within support is about 13 pairs in 3D.
+pub const LANES: usize = 16;
+
+/// One side of each lane's Riemann problem: what the two-shock curve needs.
+#[derive(Clone, Copy, Debug)]
+pub struct SideLanes {
+    /// Density, kg/m3.
+    pub rho: [f64; LANES],
+    /// Normal velocity, m/s.
+    pub u: [f64; LANES],
+    /// Pressure, Pa.
+    pub p: [f64; LANES],
+    /// Dukowicz B.
+    pub b: [f64; LANES],
+    /// Vertex offset A / (2 B), m/s ([`super::Vertex`]).
+    pub du: [f64; LANES],
+    /// Vertex offset rho A^2 / (4 B), Pa.
+    pub dp: [f64; LANES],
+}
+
+impl Default for SideLanes {
+    /// Benign values (a gas at rest) in every lane, so lanes past a batch's length
+    /// compute finite numbers that nobody reads.
+    fn default() -> Self {
+        Self {
+            rho: [1.0; LANES],
+            u: [0.0; LANES],
+            p: [1.0; LANES],
+            b: [1.0; LANES],
+            du: [1.0; LANES],
+            dp: [0.25; LANES],
+        }
+    }
+}
+
+/// Each lane's contact velocity and pressure.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactLanes {
+    /// u*, m/s.
+    pub u_star: [f64; LANES],
+    /// P*, Pa.
+    pub p_star: [f64; LANES],
+}
+
+impl Default for ContactLanes {
+    fn default() -> Self {
+        Self {
+            u_star: [0.0; LANES],
+            p_star: [0.0; LANES],
+        }
+    }
+}
+
+/// The two-shock solution of every lane (left `l`, right `r`, both with B > 0), all
+/// lanes computed: a fixed trip count and no branches, so it vectorises.
+#[inline(always)]
+pub fn two_shock_lanes(l: &SideLanes, r: &SideLanes, out: &mut ContactLanes) {
+    for k in 0..LANES {
+        let b_l = l.rho[k] * l.b[k];
+        let b_r = r.rho[k] * r.b[k];
+        let us_l = l.u[k] + l.du[k];
+        let us_r = r.u[k] - r.du[k];
+        let ps_l = l.p[k] - l.dp[k];
+        let ps_r = r.p[k] - r.dp[k];
+
+        let mid = 0.5 * (us_l + us_r);
+        let d_l = us_l - mid;
+        let d_r = us_r - mid;
+        let jump = ps_r - ps_l;
+        let f = |t: f64| jump + b_r * signed_square(t - d_r) + b_l * signed_square(t - d_l);
+
+        let l_first = d_l < d_r;
+        let lo = if l_first { d_l } else { d_r };
+        let hi = if l_first { d_r } else { d_l };
+        let below = f(lo) >= 0.0;
+        let above = !below && f(hi) <= 0.0;
+        let between = !below && !above;
+        let r_first = d_r < d_l;
+        // Signs of (t - d_r) and (t - d_l) on the piece that holds the root.
+        let sigma_r = if below || (between && !r_first) {
+            -1.0
+        } else {
+            1.0
+        };
+        let sigma_l = if below || (between && r_first) {
+            -1.0
+        } else {
+            1.0
+        };
+        let t_min = if below {
+            f64::NEG_INFINITY
+        } else if above {
+            hi
+        } else {
+            lo
+        };
+        let t_max = if below {
+            lo
+        } else if above {
+            f64::INFINITY
+        } else {
+            hi
+        };
+        let qa = sigma_r * b_r + sigma_l * b_l;
+        let qb = -2.0 * (sigma_r * b_r * d_r + sigma_l * b_l * d_l);
+        let qc = jump + sigma_r * b_r * d_r * d_r + sigma_l * b_l * d_l * d_l;
+        // f64::clamp's own steps (without its assertion, which t_min <= t_max meets).
+        let mut t = increasing_root(qa, qb, qc);
+        t = if t < t_min { t_min } else { t };
+        t = if t > t_max { t_max } else { t };
+
+        let p_right = ps_r + b_r * signed_square(t - d_r);
+        let p_left = ps_l - b_l * signed_square(t - d_l);
+        out.u_star[k] = mid + t;
+        out.p_star[k] = 0.5 * (p_right + p_left);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::riemann::{RiemannSide, Vertex, solve_with_vertices};
+
+    /// A side in lane k of `lanes` from a scalar side.
+    fn put(lanes: &mut SideLanes, k: usize, s: &RiemannSide) {
+        let v = Vertex::of(s);
+        lanes.rho[k] = s.rho;
+        lanes.u[k] = s.u;
+        lanes.p[k] = s.p;
+        lanes.b[k] = s.b;
+        lanes.du[k] = v.du;
+        lanes.dp[k] = v.dp;
+    }
+
+    /// Bit for bit the scalar solver, on random pairs spanning rarefactions, strong
+    /// shocks, equal states, tension and both materials' scales, and on pairs whose
+    /// vertices coincide (the quadratic's a = 0 and b = 0 cases).
+    #[test]
+    fn lanes_match_the_scalar_solver() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let side = |next: &mut dyn FnMut() -> f64| RiemannSide {
+            rho: 1000.0 + 18_000.0 * next(),
+            u: 4000.0 * (next() - 0.5) * if next() < 0.1 { 0.0 } else { 1.0 },
+            p: 2e11 * (next() - 0.1) * if next() < 0.1 { 0.0 } else { 1.0 },
+            a: 1500.0 + 2000.0 * next(),
+            b: 1.0 + 1.5 * next(),
+        };
+        let mut pairs = vec![];
+        for _ in 0..20_000 {
+            let l = side(&mut next);
+            let r = if next() < 0.1 { l } else { side(&mut next) };
+            pairs.push((l, r));
+        }
+        let water = RiemannSide {
+            rho: 1000.0,
+            u: 0.0,
+            p: 0.0,
+            a: 1483.0,
+            b: 2.0,
+        };
+        pairs.push((water, water));
+        pairs.push((
+            RiemannSide { u: 2000.0, ..water },
+            RiemannSide {
+                u: -2000.0,
+                ..water
+            },
+        ));
+        pairs.push((
+            RiemannSide { u: -10.0, ..water },
+            RiemannSide { u: 10.0, ..water },
+        ));
+        for batch in pairs.chunks(LANES) {
+            let (mut l, mut r) = (SideLanes::default(), SideLanes::default());
+            for (k, (a, b)) in batch.iter().enumerate() {
+                put(&mut l, k, a);
+                put(&mut r, k, b);
+            }
+            let mut out = ContactLanes::default();
+            two_shock_lanes(&l, &r, &mut out);
+            for (k, (a, b)) in batch.iter().enumerate() {
+                let want = solve_with_vertices(a, b, &Vertex::of(a), &Vertex::of(b));
+                assert_eq!(
+                    (out.u_star[k].to_bits(), out.p_star[k].to_bits()),
+                    (want.u_star.to_bits(), want.p_star.to_bits()),
+                    "{a:?} | {b:?}: lanes {} {}, scalar {want:?}",
+                    out.u_star[k],
+                    out.p_star[k]
+                );
+            }
+        }
+    }
+}
