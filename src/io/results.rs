@@ -18,8 +18,34 @@ pub struct Column<'a> {
 }
 
 /// Write a results file: `dims` (name, length), the text and numeric global
-/// attributes, and the columns.
+/// attributes, and the columns. Written beside `path` under a temporary name and
+/// renamed over it, so a reader never sees half a file, and a file that something
+/// else holds open (a viewer; or, with HDF5's file locks, a process that inherited
+/// the descriptor of one that was reading it) is replaced rather than truncated: the
+/// netCDF library refuses to create over a locked file, as "Permission denied".
 pub fn write_results(
+    path: &Path,
+    dims: &[(&str, usize)],
+    text: &[(&str, &str)],
+    numbers: &[(String, f64)],
+    columns: &[Column],
+) -> Result<(), String> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let written = write_file(&tmp, dims, text, numbers, columns)
+        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display())));
+    written.map_err(|message| {
+        let _ = std::fs::remove_file(&tmp);
+        // Errors name the file asked for, not the temporary one.
+        message.replace(&tmp.display().to_string(), &path.display().to_string())
+    })
+}
+
+/// [`write_results`] into `path` itself.
+fn write_file(
     path: &Path,
     dims: &[(&str, usize)],
     text: &[(&str, &str)],
@@ -37,13 +63,48 @@ pub fn write_results(
     for c in columns {
         put(&mut f, path, &c.spec, c.dims, c.data)?;
     }
-    Ok(())
+    f.close().map_err(|e| fail(path, "close", e))
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::nc::{read_column, read_number};
     use super::*;
+
+    /// Writing over a results file that is open for reading (which the netCDF library
+    /// cannot truncate: "Permission denied") replaces it; the reader keeps the old
+    /// file, and no temporary file is left.
+    #[test]
+    fn rewriting_a_file_held_open_replaces_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("summary.nc");
+        let write = |value: f64| {
+            let spec = VarSpec {
+                name: "x",
+                units: "1",
+                long_name: "a number",
+            };
+            let data = [value];
+            let column = Column {
+                spec,
+                dims: &["run"],
+                data: &data,
+            };
+            write_results(&path, &[("run", 1)], &[], &[], &[column])
+        };
+        write(1.0).unwrap();
+        let held = netcdf::open(&path).unwrap();
+        write(2.0).unwrap();
+        assert_eq!(read_column(&path, "x").unwrap(), vec![2.0]);
+        let old: Vec<f64> = held.variable("x").unwrap().get_values(..).unwrap();
+        assert_eq!(old, vec![1.0]);
+        drop(held);
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("summary.nc")]);
+    }
 
     #[test]
     fn results_round_trip() {
