@@ -15,17 +15,18 @@ use crate::stages::geometry::lattice_shape;
 use std::fmt;
 
 /// Solver memory per particle in 3D, bytes: the peak of a step, state plus scratch
-/// (cargo bench --bench throughput, 2026-12-18: 392 B at 2 M particles first order,
-/// 495 B at 1 M second order on 2 threads), first and second order. 1D and 2D need less (fewer
+/// (cargo bench --bench throughput, 2026-12-18: 391-393 B at 1-2 M particles first
+/// order, 490 B at 1 M second order on 2 threads), first and second order. 1D and 2D need less (fewer
 /// neighbours); the 3D figure is used as the bound.
 const BYTES_PER_PARTICLE: [f64; 2] = [400.0, 500.0];
 
 /// Particle-steps per second on one thread and on two (the same benchmark), first and
-/// second order: the slower of the two sessions of 2026-12-17 (the later one measured
-/// 2.1e5 and 3.9e5 first order, 1.6e5 and 3.0e5 second, and 2026-12-18 1.4e5 and 2.5e5,
-/// 1.2e5 and 2.1e5, for this code and the code before it alike: the machine's speed
-/// varies, not the code's).
-const THROUGHPUT: [[f64; 2]; 2] = [[1.6e5, 2.7e5], [1.4e5, 2.3e5]];
+/// second order: a little below the slowest of the fourth session of 2026-12-18, whose
+/// batched, vectorised pair loops measured 2.8-3.1e5 and 5.0-5.9e5 first order and
+/// 2.0e5 and 3.7-3.8e5 second at 1 M particles (the machine's speed varied by a
+/// fifth within the session; the code before measured 2.1e5 and 3.9e5, 1.6e5 and
+/// 3.0e5 back to back).
+const THROUGHPUT: [[f64; 2]; 2] = [[2.8e5, 5.0e5], [1.8e5, 3.3e5]];
 
 /// The signal speed that sets dt, over the fluid's shock speed c + s v0 relative to the
 /// fluid, while the shock is in the pure fluid and once it is in the suspension: the
