@@ -365,6 +365,56 @@ impl<const D: usize> PairVisitor<D> for NormaliserVisitor<'_, D> {
     }
 }
 
+/// The gradient sums of one pair chunk ([`Neighbourhood::compute_gradients`]).
+struct GradientVisitor<'a, const D: usize> {
+    hood: &'a Neighbourhood<D>,
+    acc: OpenSums<GradientSums<D>>,
+    /// W' / r of each lane.
+    slope: [f64; LANES],
+    first: usize,
+    out: &'a mut [Gradient<D>],
+}
+
+impl<const D: usize> PairVisitor<D> for GradientVisitor<'_, D> {
+    #[inline(always)]
+    fn batch(&mut self, batch: &PairBatch<D>) {
+        for k in 0..LANES {
+            self.slope[k] = WendlandC2::<D>::dw_dr(batch.r[k], batch.h[k]) / batch.r[k];
+        }
+        let i = batch.i;
+        let pi = &self.hood.points[i];
+        // The lower end's sums stay local over the batch (j > i: no lane touches them).
+        let mut low = *self.acc.at(i);
+        for k in 0..batch.len {
+            let j = batch.j[k];
+            let pj = &self.hood.points[j];
+            let dx = batch.offset(k);
+            // grad_i W_ij = W' (x_i - x_j) / r.
+            let grad_w = -dx * self.slope[k];
+            let (dp, dv) = (pj.p - pi.p, pj.v - pi.v);
+            if batch.ends[k].low() {
+                low.add(&dx, &(grad_w * pj.vol), dp, &dv);
+            }
+            if batch.ends[k].high() {
+                self.acc.at(j).add(&dx, &(grad_w * pi.vol), dp, &dv);
+            }
+        }
+        *self.acc.at(i) = low;
+    }
+
+    #[inline(always)]
+    fn done(&mut self, i: usize) {
+        let a = self.acc.take(i);
+        self.out[i - self.first] = match a.m.try_inverse() {
+            Some(minv) if minv.iter().all(|c| c.is_finite()) => Gradient {
+                p: minv.transpose() * a.p,
+                v: a.v * minv,
+            },
+            _ => Gradient::default(),
+        };
+    }
+}
+
 /// One batch's moment weights w = V r |W'| for each end ([`Neighbourhood::compute_normalisers`]).
 struct NormaliserLanes<const D: usize> {
     vol_j: [f64; LANES],
@@ -819,8 +869,17 @@ impl<const D: usize> Neighbourhood<D> {
         // emptied buffer a few items past its capacity would double it.
         clear_to_fit(&mut grads, self.points.capacity());
         grads.resize(self.points.len(), Gradient::default());
+        let wide = wide_vectors();
         self.in_pair_chunks(&mut grads[..n], |first, chunk| {
-            self.chunk_gradients(first, chunk)
+            if wide {
+                // SAFETY: `wide_vectors` found AVX2 on this CPU.
+                #[allow(unused_unsafe)]
+                unsafe {
+                    self.chunk_gradients_wide(first, chunk)
+                }
+            } else {
+                self.chunk_gradients(first, chunk)
+            }
         });
         for (k, ghost) in self.ghosts.iter().enumerate() {
             let plane = self.ghost_plane(n + k);
@@ -880,38 +939,26 @@ impl<const D: usize> Neighbourhood<D> {
         self.for_each_chunk_batch(first, first + visitor.out.len(), &mut visitor);
     }
 
+    /// [`Self::chunk_gradients`] compiled for AVX2 ([`super::wide`]): the same bits.
+    #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2"))]
+    fn chunk_gradients_wide(&self, first: usize, out: &mut [Gradient<D>]) {
+        self.chunk_gradients(first, out)
+    }
+
     /// The corrected gradients of the particles first..first + out.len(), from one
     /// visit of each pair: grad_j W_ji = -grad_i W_ij and x_i - x_j = -dx, so both ends'
-    /// terms come from one kernel evaluation.
+    /// terms come from one kernel evaluation. Inlined into its callers, so the wide
+    /// twin compiles it for AVX2.
+    #[inline(always)]
     fn chunk_gradients(&self, first: usize, out: &mut [Gradient<D>]) {
-        let mut acc = self.open_sums::<GradientSums<D>>(first, out.len());
-        self.for_each_chunk_pair_closing(
+        let mut visitor = GradientVisitor {
+            hood: self,
+            acc: self.open_sums::<GradientSums<D>>(first, out.len()),
+            slope: [0.0; LANES],
             first,
-            first + out.len(),
-            &mut acc,
-            |acc, i, j, dx, r, h, ends| {
-                let (pi, pj) = (&self.points[i], &self.points[j]);
-                // grad_i W_ij = W' (x_i - x_j) / r.
-                let grad_w = -dx * (WendlandC2::<D>::dw_dr(r, h) / r);
-                let (dp, dv) = (pj.p - pi.p, pj.v - pi.v);
-                if ends.low() {
-                    acc.at(i).add(&dx, &(grad_w * pj.vol), dp, &dv);
-                }
-                if ends.high() {
-                    acc.at(j).add(&dx, &(grad_w * pi.vol), dp, &dv);
-                }
-            },
-            |acc, i| {
-                let a = acc.take(i);
-                out[i - first] = match a.m.try_inverse() {
-                    Some(minv) if minv.iter().all(|c| c.is_finite()) => Gradient {
-                        p: minv.transpose() * a.p,
-                        v: a.v * minv,
-                    },
-                    _ => Gradient::default(),
-                };
-            },
-        );
+            out,
+        };
+        self.for_each_chunk_batch(first, first + visitor.out.len(), &mut visitor);
     }
 
     /// The open per-particle sums of the pair chunk of `len` particles from `first`:
