@@ -489,3 +489,156 @@ impl<const D: usize> PairVisitor<D> for RatesVisitor<'_, D> {
         a.tighten(&mut self.summary, i, pi, rate.drho, self.hood.smoothing.0);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::eos::GruneisenForm;
+    use crate::physics::material::Material;
+    use crate::physics::riemann::RiemannSide;
+    use crate::sph::domain::{Axis, Domain, Wall};
+    use crate::sph::lattice::{Initial, Lattice};
+    use crate::sph::particles::Materials;
+
+    /// The batched pass against a brute-force pair loop written from the pair equations
+    /// alone: every pair within support found by testing all points, each solved in the
+    /// canonical orientation, summed in any order. On a jittered 3D lattice between a
+    /// fixed and a moving wall (ghost pairs), water and a material with no Hugoniot
+    /// slope (s = 0: the acoustic fallback lanes), shocked and sheared velocities, both
+    /// orders of the density rate and energy split. Agreement to 1e-12 of each rate's
+    /// scale (the sums run in another order).
+    #[test]
+    fn batched_rates_match_a_brute_force_pair_loop() {
+        let materials = Materials(vec![
+            Material::water(),
+            Material::mie_gruneisen("stiff", 3000.0, 4000.0, 0.0, 1.5, GruneisenForm::GammaRho),
+        ]);
+        let lattice = Lattice::<3> {
+            spacing: 1.0,
+            lo: Vector::zeros(),
+            counts: [14, 6, 6],
+        };
+        let mut parts = lattice
+            .fill(&materials, |x| {
+                let material = u8::from((x[0] + x[1]) as i64 % 5 == 0);
+                Initial {
+                    material,
+                    rho: [1000.0, 3000.0][material as usize] * (1.0 + 0.03 * (x[0] * 1.3).sin()),
+                    p: 1e8 * (x[2] * 0.9).sin().abs(),
+                    v: Vector::<3>::new(
+                        -300.0 * (x[0] * 0.4).cos(),
+                        50.0 * x[1].sin(),
+                        20.0 * x[0].cos(),
+                    ),
+                }
+            })
+            .unwrap();
+        for i in 0..parts.len() {
+            let x = parts.x[i];
+            parts.x[i] +=
+                Vector::<3>::new(0.08 * (x[1] * 1.7).sin(), 0.05 * (x[0] * 0.7).cos(), 0.0);
+            // Densities off the lattice's, so the volumes m / rho differ.
+            parts.rho[i] *= 1.0 + 0.04 * (x[1] * 2.3 + x[2]).sin();
+        }
+        let per = Axis::Periodic {
+            lo: 0.0,
+            length: 6.0,
+        };
+        let domain = Domain {
+            axes: [
+                Axis::Walls {
+                    lo: Some(Wall::fixed(-0.5)),
+                    hi: Some(Wall {
+                        x0: 13.8,
+                        velocity: -400.0,
+                    }),
+                },
+                per,
+                per,
+            ],
+        };
+        let mut hood = Neighbourhood::<3>::default();
+        hood.build(&parts, &materials, &domain, 0.0).unwrap();
+        hood.compute_normalisers();
+        let n = hood.n_real;
+        assert!(hood.points.len() > n, "no ghosts");
+        for (centred, split) in [
+            (DensityRate::Centred, EnergySplit::Star),
+            (DensityRate::Contact, EnergySplit::Centred),
+        ] {
+            let scheme = ContactSph::new(ContactConfig {
+                density_rate: centred,
+                energy: split,
+                ..ContactConfig::default()
+            });
+            let mut got = vec![Rate::<3>::default(); n];
+            Scheme::<3>::rates(&scheme, &hood, &parts.m, &mut got);
+            let mut acoustic_pairs = 0;
+            for (i, g) in got.iter().enumerate() {
+                let pi = &hood.points[i];
+                let (mut drho, mut dv, mut de) = (0.0, Vector::<3>::zeros(), 0.0);
+                for j in 0..hood.points.len() {
+                    let pj = &hood.points[j];
+                    let dx = hood.grid.displacement(&pi.x, &pj.x);
+                    let r = dx.norm();
+                    let h = 0.5 * (pi.d + pj.d);
+                    if j == i || r >= WendlandC2::<3>::support(h) {
+                        continue;
+                    }
+                    // Canonical orientation: the lower index on the left.
+                    let (a, b, sign) = if i < j { (pi, pj, 1.0) } else { (pj, pi, -1.0) };
+                    let nab = dx / r * sign;
+                    let side = |p: &Point<3>| RiemannSide {
+                        rho: p.rho,
+                        u: p.v.dot(&nab),
+                        p: p.p,
+                        a: p.c,
+                        b: p.b,
+                    };
+                    acoustic_pairs += usize::from(a.b <= 0.0 || b.b <= 0.0);
+                    let c = solve_with_vertices(&side(a), &side(b), &a.vertex, &b.vertex);
+                    // Seen from i, along n from i to j.
+                    let (u_star, n) = (c.u_star * sign, dx / r);
+                    let (u_i, u_j) = (pi.v.dot(&n), pj.v.dot(&n));
+                    let k = pair_factor(&hood.normalisers[i], &hood.normalisers[j], &n);
+                    let w = WendlandC2::<3>::dw_dr(r, h) * k * pj.vol;
+                    drho += match centred {
+                        DensityRate::Centred => 0.5 * (u_i - u_j) * w,
+                        DensityRate::Contact => (u_i - u_star) * w,
+                    };
+                    dv += n * (c.p_star * w);
+                    de += match split {
+                        EnergySplit::Star => c.p_star * u_star * w,
+                        EnergySplit::Centred => c.p_star * 0.5 * (u_i + u_j) * w,
+                    };
+                }
+                let want = Rate {
+                    drho: -2.0 * pi.rho * drho,
+                    dv: dv * (2.0 / pi.rho),
+                    de: de * (2.0 / pi.rho),
+                };
+                let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
+                let dv_scale = want.dv.norm().max(g.dv.norm()) + 1e6;
+                assert!(
+                    close(g.drho, want.drho, want.drho.abs() + 1e6),
+                    "drho {i}: {} vs {}",
+                    g.drho,
+                    want.drho
+                );
+                assert!(
+                    (g.dv - want.dv).norm() <= 1e-12 * dv_scale,
+                    "dv {i}: {} vs {}",
+                    g.dv,
+                    want.dv
+                );
+                assert!(
+                    close(g.de, want.de, want.de.abs() + 1e9),
+                    "de {i}: {} vs {}",
+                    g.de,
+                    want.de
+                );
+            }
+            assert!(acoustic_pairs > 100, "only {acoustic_pairs} acoustic pairs");
+        }
+    }
+}
