@@ -162,17 +162,8 @@ impl ForwardLists {
 
     /// `f(j)` for each listed neighbour j > i of particle i, ascending.
     #[inline]
-    pub fn for_each(&self, i: usize, mut f: impl FnMut(usize)) {
-        let start = if i.is_multiple_of(CHUNK) {
-            0
-        } else {
-            self.ends[i - 1] as usize
-        };
-        let end = self.ends[i] as usize;
-        match &self.chunks[i / CHUNK] {
-            ChunkLists::Narrow(v) => v[start..end].iter().for_each(|&d| f(i + d as usize)),
-            ChunkLists::Wide(v) => v[start..end].iter().for_each(|&j| f(j as usize)),
-        }
+    pub fn for_each(&self, i: usize, f: impl FnMut(usize)) {
+        self.iter(i).for_each(f);
     }
 
     /// The largest listed neighbour of particle i below `bound` (i if none).

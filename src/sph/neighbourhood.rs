@@ -14,7 +14,7 @@ use super::guard::{Failure, ParticleFailure, first_failure};
 use super::neighbours::{CellGrid, Positioned};
 use super::pair_batch::{LANES, PairBatch};
 use super::particles::{Materials, Particles};
-use super::wide::wide_vectors;
+use super::wide::{wide_or_portable, wide_vectors};
 use super::{CHUNK, Matrix, Vector};
 
 /// Extra reach of the neighbour lists and ghosts, as a fraction of the support, so the
@@ -333,7 +333,6 @@ pub trait PairVisitor<const D: usize> {
 struct NormaliserVisitor<'a, const D: usize> {
     hood: &'a Neighbourhood<D>,
     acc: OpenSums<Normaliser<D>>,
-    lanes: Box<NormaliserLanes<D>>,
     first: usize,
     out: &'a mut [Symmetric<D>],
 }
@@ -341,19 +340,30 @@ struct NormaliserVisitor<'a, const D: usize> {
 impl<const D: usize> PairVisitor<D> for NormaliserVisitor<'_, D> {
     #[inline(always)]
     fn batch(&mut self, batch: &PairBatch<D>) {
-        let s = &mut self.lanes;
-        s.fill(self.hood, batch);
-        // n (x) n is the same from both ends; each end weighs the other's volume. The
-        // lower end's sums stay local over the batch (j > i: no lane touches them).
+        let points = &self.hood.points;
         let i = batch.i;
+        // The moment weight w = V r |W'| of each lane, at each end: each end weighs
+        // the other's volume (a loop without branches, vectorised).
+        let mut vol_j = [0.0; LANES];
+        for k in 0..batch.len {
+            vol_j[k] = points[batch.j[k]].vol;
+        }
+        let (mut w_i, mut w_j) = ([0.0; LANES], [0.0; LANES]);
+        for k in 0..LANES {
+            let w = -WendlandC2::<D>::dw_dr(batch.r[k], batch.h[k]) * batch.r[k];
+            w_i[k] = w * vol_j[k];
+            w_j[k] = w * points[i].vol;
+        }
+        // n (x) n is the same from both ends. The lower end's sums stay local over the
+        // batch (j > i: no lane touches them).
         let mut low = *self.acc.at(i);
         for k in 0..batch.len {
             let n = batch.normal(k);
             if batch.ends[k].low() {
-                low.add(&n, s.w_i[k]);
+                low.add(&n, w_i[k]);
             }
             if batch.ends[k].high() {
-                self.acc.at(batch.j[k]).add(&n, s.w_j[k]);
+                self.acc.at(batch.j[k]).add(&n, w_j[k]);
             }
         }
         *self.acc.at(i) = low;
@@ -369,8 +379,6 @@ impl<const D: usize> PairVisitor<D> for NormaliserVisitor<'_, D> {
 struct GradientVisitor<'a, const D: usize> {
     hood: &'a Neighbourhood<D>,
     acc: OpenSums<GradientSums<D>>,
-    /// W' / r of each lane.
-    slope: [f64; LANES],
     first: usize,
     out: &'a mut [Gradient<D>],
 }
@@ -378,19 +386,19 @@ struct GradientVisitor<'a, const D: usize> {
 impl<const D: usize> PairVisitor<D> for GradientVisitor<'_, D> {
     #[inline(always)]
     fn batch(&mut self, batch: &PairBatch<D>) {
-        for k in 0..LANES {
-            self.slope[k] = WendlandC2::<D>::dw_dr(batch.r[k], batch.h[k]) / batch.r[k];
-        }
+        // W' / r of each lane.
+        let slope: [f64; LANES] =
+            std::array::from_fn(|k| WendlandC2::<D>::dw_dr(batch.r[k], batch.h[k]) / batch.r[k]);
         let i = batch.i;
         let pi = &self.hood.points[i];
         // The lower end's sums stay local over the batch (j > i: no lane touches them).
         let mut low = *self.acc.at(i);
-        for k in 0..batch.len {
+        for (k, &slope) in slope.iter().enumerate().take(batch.len) {
             let j = batch.j[k];
             let pj = &self.hood.points[j];
             let dx = batch.offset(k);
             // grad_i W_ij = W' (x_i - x_j) / r.
-            let grad_w = -dx * self.slope[k];
+            let grad_w = -dx * slope;
             let (dp, dv) = (pj.p - pi.p, pj.v - pi.v);
             if batch.ends[k].low() {
                 low.add(&dx, &(grad_w * pj.vol), dp, &dv);
@@ -412,42 +420,6 @@ impl<const D: usize> PairVisitor<D> for GradientVisitor<'_, D> {
             },
             _ => Gradient::default(),
         };
-    }
-}
-
-/// One batch's moment weights w = V r |W'| for each end ([`Neighbourhood::compute_normalisers`]).
-struct NormaliserLanes<const D: usize> {
-    vol_j: [f64; LANES],
-    /// Weight at end i (the other's volume V_j).
-    w_i: [f64; LANES],
-    /// Weight at end j (V_i).
-    w_j: [f64; LANES],
-}
-
-impl<const D: usize> Default for NormaliserLanes<D> {
-    fn default() -> Self {
-        Self {
-            vol_j: [0.0; LANES],
-            w_i: [0.0; LANES],
-            w_j: [0.0; LANES],
-        }
-    }
-}
-
-impl<const D: usize> NormaliserLanes<D> {
-    /// The weights of every lane of `batch`: a loop without branches, vectorised.
-    #[inline(always)]
-    fn fill(&mut self, hood: &Neighbourhood<D>, batch: &PairBatch<D>) {
-        for k in 0..batch.len {
-            self.vol_j[k] = hood.points[batch.j[k]].vol;
-        }
-        let vol_i = hood.points[batch.i].vol;
-        for k in 0..LANES {
-            let (r, h) = (batch.r[k], batch.h[k]);
-            let w = -WendlandC2::<D>::dw_dr(r, h) * r;
-            self.w_i[k] = w * self.vol_j[k];
-            self.w_j[k] = w * vol_i;
-        }
     }
 }
 
@@ -712,64 +684,45 @@ impl<const D: usize> Neighbourhood<D> {
         (r2 < support * support).then(|| (dx, r2.sqrt(), h))
     }
 
-    /// Visit every pair that touches the real particles first..end (one pair chunk,
-    /// starting at a multiple of [`Self::pair_chunk`]) once, as `f(i, j, x_j - x_i, r,
-    /// h_ij, ends)` with i < j: first the pairs from earlier chunks into this one
-    /// ([`Ends::High`]: the chunk of i visits them too, for i), then the forward pairs
-    /// of each particle of the chunk. The order is fixed by the lists and the chunking
-    /// alone, so sums built from it do not depend on the thread count.
+    /// Visit every pair that touches the real particles first..end (one pair chunk)
+    /// once, as `f(i, j, x_j - x_i, r, h_ij, ends)` with i < j, in the order of
+    /// [`Self::for_each_chunk_batch`], one pair at a time.
     #[inline]
     pub fn for_each_chunk_pair(
         &self,
         first: usize,
         end: usize,
-        mut f: impl FnMut(usize, usize, Vector<D>, f64, f64, Ends),
+        f: impl FnMut(usize, usize, Vector<D>, f64, f64, Ends),
     ) {
-        self.for_each_chunk_pair_closing(
-            first,
-            end,
-            &mut (),
-            |_, i, j, dx, r, h, ends| f(i, j, dx, r, h, ends),
-            |_, _| {},
-        );
-    }
-
-    /// [`Self::for_each_chunk_pair`], with `done(state, i)` called after the last pair
-    /// of each particle i of the chunk, in ascending i: every pair touching i has then
-    /// been visited (pairs reach i only from the lists of earlier particles, the halo's
-    /// first, and from its own). `state` is what both closures update.
-    #[inline]
-    pub fn for_each_chunk_pair_closing<S>(
-        &self,
-        first: usize,
-        end: usize,
-        state: &mut S,
-        mut f: impl FnMut(&mut S, usize, usize, Vector<D>, f64, f64, Ends),
-        mut done: impl FnMut(&mut S, usize),
-    ) {
-        for &i in &self.halo[first / self.pair_chunk] {
-            let i = i as usize;
-            self.for_each_forward_neighbour(i, |j, dx, r, h| {
-                if j >= first && j < end {
-                    f(state, i, j, dx, r, h, Ends::High);
+        /// The batches handed on pair by pair.
+        struct EachPair<F>(F);
+        impl<const D: usize, F: FnMut(usize, usize, Vector<D>, f64, f64, Ends)> PairVisitor<D>
+            for EachPair<F>
+        {
+            #[inline(always)]
+            fn batch(&mut self, b: &PairBatch<D>) {
+                for k in 0..b.len {
+                    (self.0)(b.i, b.j[k], b.offset(k), b.r[k], b.h[k], b.ends[k]);
                 }
-            });
+            }
+
+            fn done(&mut self, _: usize) {}
         }
-        for i in first..end {
-            self.for_each_forward_neighbour(i, |j, dx, r, h| {
-                let ends = if j < end { Ends::Both } else { Ends::Low };
-                f(state, i, j, dx, r, h, ends);
-            });
-            done(state, i);
-        }
+        self.for_each_chunk_batch(first, end, &mut EachPair(f));
     }
 
-    /// [`Self::for_each_chunk_pair_closing`], the pairs handed over in batches that
-    /// share their lower end ([`PairBatch`]): `visitor.batch` for each batch in pair
-    /// order (a particle's list of more than [`super::pair_batch::LANES`] pairs comes
-    /// as several), and `visitor.done(i)` after the last batch holding a pair of i.
-    /// No closure on the way: everything inlines into the caller, so a caller compiled
-    /// for wider vectors ([`super::wide`]) runs the lane loops with them.
+    /// Hand every pair that touches the real particles first..end (one pair chunk,
+    /// starting at a multiple of [`Self::pair_chunk`]) to `visitor` once, with i < j,
+    /// in batches that share their lower end i ([`PairBatch`]; a particle's list of
+    /// more than [`super::pair_batch::LANES`] pairs comes as several): first the pairs
+    /// from earlier chunks into this one ([`Ends::High`]: the chunk of i visits them
+    /// too, for i), then the forward pairs of each particle of the chunk, each followed
+    /// by `visitor.done(i)`: every pair touching i has then been handed over (pairs
+    /// reach i only from the lists of earlier particles, the halo's first, and from
+    /// its own). The order is fixed by the lists and the chunking alone, so sums built
+    /// from it do not depend on the thread count. No closure on the way: everything
+    /// inlines into the caller, so a caller compiled for wider vectors
+    /// ([`super::wide`]) runs the lane loops with them.
     #[inline(always)]
     pub fn for_each_chunk_batch(
         &self,
@@ -871,15 +824,11 @@ impl<const D: usize> Neighbourhood<D> {
         grads.resize(self.points.len(), Gradient::default());
         let wide = wide_vectors();
         self.in_pair_chunks(&mut grads[..n], |first, chunk| {
-            if wide {
-                // SAFETY: `wide_vectors` found AVX2 on this CPU.
-                #[allow(unused_unsafe)]
-                unsafe {
-                    self.chunk_gradients_wide(first, chunk)
-                }
-            } else {
+            wide_or_portable!(
+                wide,
+                self.chunk_gradients_wide(first, chunk),
                 self.chunk_gradients(first, chunk)
-            }
+            )
         });
         for (k, ghost) in self.ghosts.iter().enumerate() {
             let plane = self.ghost_plane(n + k);
@@ -901,15 +850,11 @@ impl<const D: usize> Neighbourhood<D> {
         normalisers.resize(self.points.len(), Symmetric::default());
         let wide = wide_vectors();
         self.in_pair_chunks(&mut normalisers[..n], |first, out| {
-            if wide {
-                // SAFETY: `wide_vectors` found AVX2 on this CPU.
-                #[allow(unused_unsafe)]
-                unsafe {
-                    self.chunk_normalisers_wide(first, out)
-                }
-            } else {
+            wide_or_portable!(
+                wide,
+                self.chunk_normalisers_wide(first, out),
                 self.chunk_normalisers(first, out)
-            }
+            )
         });
         for (k, ghost) in self.ghosts.iter().enumerate() {
             let plane = self.ghost_plane(n + k);
@@ -932,7 +877,6 @@ impl<const D: usize> Neighbourhood<D> {
         let mut visitor = NormaliserVisitor {
             hood: self,
             acc: self.open_sums::<Normaliser<D>>(first, out.len()),
-            lanes: Box::default(),
             first,
             out,
         };
@@ -954,7 +898,6 @@ impl<const D: usize> Neighbourhood<D> {
         let mut visitor = GradientVisitor {
             hood: self,
             acc: self.open_sums::<GradientSums<D>>(first, out.len()),
-            slope: [0.0; LANES],
             first,
             out,
         };
@@ -963,7 +906,7 @@ impl<const D: usize> Neighbourhood<D> {
 
     /// The open per-particle sums of the pair chunk of `len` particles from `first`:
     /// a particle's sums are complete once its own forward list is visited
-    /// ([`Self::for_each_chunk_pair_closing`]), and no pair reaches more than
+    /// ([`Self::for_each_chunk_batch`]), and no pair reaches more than
     /// `reach_ahead` particles ahead, so a ring of a power of two past that reach holds
     /// every open one: a fixed few MB a thread instead of a slot for every particle of
     /// the chunk. The sums are added in the same order either way.

@@ -29,3 +29,20 @@ pub fn wide_vectors() -> bool {
         false
     }
 }
+
+/// `$wide` (a call of a pass's AVX2 twin) where `$allowed` (from [`wide_vectors`], read
+/// once per pass), else `$portable` (the same call of the portable body).
+macro_rules! wide_or_portable {
+    ($allowed:expr, $wide:expr, $portable:expr) => {
+        if $allowed {
+            // SAFETY: `wide_vectors` found AVX2 on this CPU, all the twin needs.
+            #[allow(unused_unsafe)]
+            unsafe {
+                $wide
+            }
+        } else {
+            $portable
+        }
+    };
+}
+pub(crate) use wide_or_portable;

@@ -27,7 +27,7 @@ impl PairSolver for Dukowicz {
 
 /// |y| y, the signed square.
 #[inline]
-pub(super) fn signed_square(y: f64) -> f64 {
+fn signed_square(y: f64) -> f64 {
     y.abs() * y
 }
 
@@ -89,12 +89,51 @@ impl Vertex {
 /// The two-shock solution of two sides with B > 0, given their vertices.
 #[inline]
 fn two_shock(l: &RiemannSide, r: &RiemannSide, v_l: &Vertex, v_r: &Vertex) -> Contact {
+    two_shock_curves(&Curve::of(l, v_l), &Curve::of(r, v_r))
+}
+
+/// What one side's two-shock curve needs: its state, B and vertex offsets.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Curve {
+    /// Density, kg/m3.
+    pub rho: f64,
+    /// Normal velocity, m/s.
+    pub u: f64,
+    /// Pressure, Pa.
+    pub p: f64,
+    /// Dukowicz B.
+    pub b: f64,
+    /// Vertex offset A / (2 B), m/s.
+    pub du: f64,
+    /// Vertex offset rho A^2 / (4 B), Pa.
+    pub dp: f64,
+}
+
+impl Curve {
+    #[inline(always)]
+    fn of(s: &RiemannSide, v: &Vertex) -> Self {
+        Self {
+            rho: s.rho,
+            u: s.u,
+            p: s.p,
+            b: s.b,
+            du: v.du,
+            dp: v.dp,
+        }
+    }
+}
+
+/// The two-shock contact of curves `l` and `r` (B > 0 on both). Every branch is a
+/// select (both sides computed, one kept), so the batch solver ([`super::lanes`]),
+/// which runs this for each lane, vectorises.
+#[inline(always)]
+pub(super) fn two_shock_curves(l: &Curve, r: &Curve) -> Contact {
     let b_l = l.rho * l.b;
     let b_r = r.rho * r.b;
-    let us_l = l.u + v_l.du;
-    let us_r = r.u - v_r.du;
-    let ps_l = l.p - v_l.dp;
-    let ps_r = r.p - v_r.dp;
+    let us_l = l.u + l.du;
+    let us_r = r.u - r.du;
+    let ps_l = l.p - l.dp;
+    let ps_r = r.p - r.dp;
 
     // Work in t = u - mid so that the quadratic's coefficients stay small.
     let mid = 0.5 * (us_l + us_r);
@@ -103,22 +142,47 @@ fn two_shock(l: &RiemannSide, r: &RiemannSide, v_l: &Vertex, v_r: &Vertex) -> Co
     let jump = ps_r - ps_l;
     let f = |t: f64| jump + b_r * signed_square(t - d_r) + b_l * signed_square(t - d_l);
 
-    let (lo, hi) = if d_l < d_r { (d_l, d_r) } else { (d_r, d_l) };
-    // Signs of (t - d_r) and (t - d_l) on the piece that holds the root.
-    let (sigma_r, sigma_l, t_min, t_max) = if f(lo) >= 0.0 {
-        (-1.0, -1.0, f64::NEG_INFINITY, lo)
-    } else if f(hi) <= 0.0 {
-        (1.0, 1.0, hi, f64::INFINITY)
-    } else if d_r < d_l {
-        (1.0, -1.0, lo, hi)
+    let l_first = d_l < d_r;
+    let lo = if l_first { d_l } else { d_r };
+    let hi = if l_first { d_r } else { d_l };
+    // The piece that holds the root: below both vertices, above both, or between.
+    let below = f(lo) >= 0.0;
+    let above = !below && f(hi) <= 0.0;
+    let between = !below && !above;
+    let r_first = d_r < d_l;
+    // Signs of (t - d_r) and (t - d_l) on that piece, and its ends.
+    let sigma_r = if below || (between && !r_first) {
+        -1.0
     } else {
-        (-1.0, 1.0, lo, hi)
+        1.0
+    };
+    let sigma_l = if below || (between && r_first) {
+        -1.0
+    } else {
+        1.0
+    };
+    let t_min = if below {
+        f64::NEG_INFINITY
+    } else if above {
+        hi
+    } else {
+        lo
+    };
+    let t_max = if below {
+        lo
+    } else if above {
+        f64::INFINITY
+    } else {
+        hi
     };
     // f(t) = qa t^2 + qb t + qc on this piece.
     let qa = sigma_r * b_r + sigma_l * b_l;
     let qb = -2.0 * (sigma_r * b_r * d_r + sigma_l * b_l * d_l);
     let qc = jump + sigma_r * b_r * d_r * d_r + sigma_l * b_l * d_l * d_l;
-    let t = increasing_root(qa, qb, qc).clamp(t_min, t_max);
+    // f64::clamp's own steps, without its assertion (t_min <= t_max holds).
+    let mut t = increasing_root(qa, qb, qc);
+    t = if t < t_min { t_min } else { t };
+    t = if t > t_max { t_max } else { t };
 
     let p_right = ps_r + b_r * signed_square(t - d_r);
     let p_left = ps_l - b_l * signed_square(t - d_l);
@@ -130,9 +194,9 @@ fn two_shock(l: &RiemannSide, r: &RiemannSide, v_l: &Vertex, v_r: &Vertex) -> Co
 
 /// The root of a t^2 + b t + c where the quadratic increases (2 a t + b > 0),
 /// without cancellation; linear when a vanishes. Every candidate is computed and one
-/// selected, so the batch solver ([`super::lanes`]) vectorises it with the same bits.
+/// selected, so the batch solver ([`super::lanes`]) vectorises it.
 #[inline]
-pub(super) fn increasing_root(a: f64, b: f64, c: f64) -> f64 {
+fn increasing_root(a: f64, b: f64, c: f64) -> f64 {
     let sq = (b * b - 4.0 * a * c).max(0.0).sqrt();
     let den = b + sq;
     let from_above = if den > 0.0 { -2.0 * c / den } else { 0.0 };

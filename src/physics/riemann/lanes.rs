@@ -1,10 +1,10 @@
 //! The two-shock solver over a batch of pairs at once, lane by lane, for the pair loops:
-//! the same arithmetic as [`super::solve_with_vertices`], operation for operation, with
-//! each branch turned into a select, so the compiler can run the lanes as SIMD vectors
-//! and every lane still gives the scalar solver's bits (`lanes_match_the_scalar_solver`).
+//! the scalar solver's own arithmetic (written with selects, not branches) for each
+//! lane, so the compiler can run the lanes as SIMD vectors and every lane still gives
+//! [`super::solve_with_vertices`]'s bits (`lanes_match_the_scalar_solver`).
 //! A pair with a side of B <= 0 (the acoustic fallback) is left to the caller.
 
-use super::dukowicz::{increasing_root, signed_square};
+use super::dukowicz::{Curve, two_shock_curves};
 
 /// Pairs per batch: a particle's forward list within support is about 13 pairs in 3D.
 pub const LANES: usize = 16;
@@ -60,67 +60,22 @@ impl Default for ContactLanes {
 }
 
 /// The two-shock solution of every lane (left `l`, right `r`, both with B > 0), all
-/// lanes computed: a fixed trip count and no branches, so it vectorises.
+/// lanes computed: a fixed trip count and the scalar solver's select form, so it
+/// vectorises.
 #[inline(always)]
 pub fn two_shock_lanes(l: &SideLanes, r: &SideLanes, out: &mut ContactLanes) {
+    let curve = |s: &SideLanes, k: usize| Curve {
+        rho: s.rho[k],
+        u: s.u[k],
+        p: s.p[k],
+        b: s.b[k],
+        du: s.du[k],
+        dp: s.dp[k],
+    };
     for k in 0..LANES {
-        let b_l = l.rho[k] * l.b[k];
-        let b_r = r.rho[k] * r.b[k];
-        let us_l = l.u[k] + l.du[k];
-        let us_r = r.u[k] - r.du[k];
-        let ps_l = l.p[k] - l.dp[k];
-        let ps_r = r.p[k] - r.dp[k];
-
-        let mid = 0.5 * (us_l + us_r);
-        let d_l = us_l - mid;
-        let d_r = us_r - mid;
-        let jump = ps_r - ps_l;
-        let f = |t: f64| jump + b_r * signed_square(t - d_r) + b_l * signed_square(t - d_l);
-
-        let l_first = d_l < d_r;
-        let lo = if l_first { d_l } else { d_r };
-        let hi = if l_first { d_r } else { d_l };
-        let below = f(lo) >= 0.0;
-        let above = !below && f(hi) <= 0.0;
-        let between = !below && !above;
-        let r_first = d_r < d_l;
-        // Signs of (t - d_r) and (t - d_l) on the piece that holds the root.
-        let sigma_r = if below || (between && !r_first) {
-            -1.0
-        } else {
-            1.0
-        };
-        let sigma_l = if below || (between && r_first) {
-            -1.0
-        } else {
-            1.0
-        };
-        let t_min = if below {
-            f64::NEG_INFINITY
-        } else if above {
-            hi
-        } else {
-            lo
-        };
-        let t_max = if below {
-            lo
-        } else if above {
-            f64::INFINITY
-        } else {
-            hi
-        };
-        let qa = sigma_r * b_r + sigma_l * b_l;
-        let qb = -2.0 * (sigma_r * b_r * d_r + sigma_l * b_l * d_l);
-        let qc = jump + sigma_r * b_r * d_r * d_r + sigma_l * b_l * d_l * d_l;
-        // f64::clamp's own steps (without its assertion, which t_min <= t_max meets).
-        let mut t = increasing_root(qa, qb, qc);
-        t = if t < t_min { t_min } else { t };
-        t = if t > t_max { t_max } else { t };
-
-        let p_right = ps_r + b_r * signed_square(t - d_r);
-        let p_left = ps_l - b_l * signed_square(t - d_l);
-        out.u_star[k] = mid + t;
-        out.p_star[k] = 0.5 * (p_right + p_left);
+        let c = two_shock_curves(&curve(l, k), &curve(r, k));
+        out.u_star[k] = c.u_star;
+        out.p_star[k] = c.p_star;
     }
 }
 

@@ -47,7 +47,7 @@ use crate::sph::Vector;
 use crate::sph::consistency::{Symmetric, pair_factor};
 use crate::sph::neighbourhood::{Neighbourhood, OpenSums, PairVisitor, Point};
 use crate::sph::pair_batch::{LANES, PairBatch};
-use crate::sph::wide::wide_vectors;
+use crate::sph::wide::{wide_or_portable, wide_vectors};
 
 /// Spatial order of the states fed to the pair solver.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -210,7 +210,7 @@ impl ContactSph {
         s.left.du = [pi.vertex.du; LANES];
         s.left.dp = [pi.vertex.dp; LANES];
         for k in 0..LANES {
-            let n = Vector::<D>::from_fn(|c, _| batch.dx[c][k] / batch.r[k]);
+            let n = batch.normal(k);
             let v_j = Vector::<D>::from_fn(|c, _| s.v_j[c][k]);
             for c in 0..D {
                 s.n[c][k] = n[c];
@@ -232,9 +232,12 @@ impl ContactSph {
         }
         two_shock_lanes(&s.left, &s.right, &mut s.contact);
         if acoustic {
-            // The solver's fallback for a side without a Hugoniot slope, lane by lane.
+            // The solver's fallback for the lanes with a side without a Hugoniot slope.
             for k in 0..len {
                 let pj = &hood.points[batch.j[k]];
+                if pi.b > 0.0 && pj.b > 0.0 {
+                    continue;
+                }
                 let c = solve_with_vertices(
                     &pi.riemann_side(s.left.u[k], s.left.p[k]),
                     &pj.riemann_side(s.right.u[k], s.right.p[k]),
@@ -304,15 +307,11 @@ impl<const D: usize> Scheme<D> for ContactSph {
     fn rates(&self, hood: &Neighbourhood<D>, m: &[f64], out: &mut [Rate<D>]) -> RateSummary<D> {
         let wide = wide_vectors();
         in_chunks(hood, out, |first, chunk| {
-            if wide {
-                // SAFETY: `wide_vectors` found AVX2 on this CPU.
-                #[allow(unused_unsafe)]
-                unsafe {
-                    self.chunk_rates_wide(hood, m, first, chunk)
-                }
-            } else {
+            wide_or_portable!(
+                wide,
+                self.chunk_rates_wide(hood, m, first, chunk),
                 self.chunk_rates(hood, m, first, chunk)
-            }
+            )
         })
     }
 }
@@ -461,9 +460,9 @@ impl<const D: usize> PairVisitor<D> for RatesVisitor<'_, D> {
                 low.add(pi, &n, end_i, wv, closing_dt, centred, split);
                 if j >= hood.n_real {
                     let side = hood.ghosts[j - hood.n_real].side as usize;
-                    let k = 2.0 * self.m[i] / pi.rho * w * pj.vol;
-                    self.summary.walls.force[side] += n * (k * p_star);
-                    self.summary.walls.power[side] += k * p_star * u_star;
+                    let weight = 2.0 * self.m[i] / pi.rho * w * pj.vol;
+                    self.summary.walls.force[side] += n * (weight * p_star);
+                    self.summary.walls.power[side] += weight * p_star * u_star;
                 }
             }
             if ends.high() {
