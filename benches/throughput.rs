@@ -19,10 +19,12 @@ use std::time::Instant;
 use mesoshock::config::GeometryParams;
 use mesoshock::physics::kernel::WendlandC2;
 use mesoshock::physics::material::Material;
+use mesoshock::physics::riemann::lanes::{ContactLanes, LANES, SideLanes, two_shock_lanes};
 use mesoshock::physics::riemann::{RiemannSide, Vertex, solve_with_vertices};
 use mesoshock::sph::Vector;
 use mesoshock::sph::domain::{Axis, Domain, Wall};
-use mesoshock::sph::neighbourhood::Neighbourhood;
+use mesoshock::sph::neighbourhood::{Neighbourhood, PairVisitor};
+use mesoshock::sph::pair_batch::PairBatch;
 use mesoshock::sph::particles::{Materials, State};
 use mesoshock::sph::scheme::{ContactConfig, ContactSph, Order};
 use mesoshock::sph::solver::{Integrator, Solver};
@@ -316,11 +318,14 @@ fn main() {
 
 /// What the pair work alone would allow: the pairs per particle of the 1 M scene, and
 /// one thread's time per pair for (a) the Riemann solve alone, its inputs laid out in
-/// one array, and (b) the least a first-order pair needs (offset, distance, normal
-/// velocities, the solve, dW/dr, both ends' three sums) over the scene's own lists,
-/// without normalisation, time-step bookkeeping or search. Two evaluations per step
-/// (SSP-RK2) then bound the particle-steps per second from above, whatever the rest
-/// of the step costs.
+/// one array, scalar and (b) in lanes as the rate pass runs it, (c) the least a
+/// first-order pair needs (offset, distance, normal velocities, the solve, dW/dr, both
+/// ends' three sums) over the scene's own lists, pair by pair, without normalisation,
+/// time-step bookkeeping or search, and (d) the batch traversal that each pass (the
+/// moments, the rates) pays before its own work: lists, support test, batches. Two
+/// evaluations per step (SSP-RK2) then bound the particle-steps per second from
+/// above, whatever the rest of the step costs; (d) counts twice an evaluation, once a
+/// pass.
 fn pair_ceiling(sc: &Scene) {
     let mut hood = Neighbourhood::<3>::default();
     hood.build(&sc.state.particles, &sc.materials, &sc.domain, 0.0)
@@ -376,6 +381,8 @@ fn pair_ceiling(sc: &Scene) {
     }
     let pair_ns = clock.elapsed().as_secs_f64() * 1e9 / pairs.len() as f64;
     std::hint::black_box(&acc);
+    let lanes_ns = lanes_solve_ns(&sides);
+    let traversal_ns = traversal_ns(&hood) / pairs.len() as f64;
     let bound = |ns: f64| 1e9 / (2.0 * per_particle * ns);
     println!(
         "\n# pair-work ceiling, 1 thread ({per_particle:.1} pairs per particle within support)"
@@ -385,7 +392,126 @@ fn pair_ceiling(sc: &Scene) {
         bound(solve_ns)
     );
     println!(
+        "#   Riemann solve in lanes, as the rate pass runs it: {lanes_ns:.1} ns a pair -> at most {:.2e} a thread",
+        bound(lanes_ns)
+    );
+    println!(
         "#   minimal first-order pair (geometry, solve, kernel, sums): {pair_ns:.1} ns a pair -> at most {:.2e} a thread",
         bound(pair_ns)
     );
+    println!(
+        "#   batch traversal alone (lists, support test, batching), paid by both passes: \
+         {traversal_ns:.1} ns a pair -> at most {:.2e} a thread",
+        bound(2.0 * traversal_ns)
+    );
+}
+
+/// Nanoseconds the lanes two-shock solver ([`two_shock_lanes`]) takes for a pair of
+/// `sides`, packed into full batches, compiled for AVX2 where the CPU has it (as the
+/// rate pass runs it), its inputs in cache (as the rate pass has them).
+fn lanes_solve_ns(sides: &[(RiemannSide, RiemannSide, Vertex, Vertex)]) -> f64 {
+    let side_lanes = |chunk: &[(RiemannSide, RiemannSide, Vertex, Vertex)], left: bool| {
+        let mut s = SideLanes::default();
+        for (k, (l, r, vl, vr)) in chunk.iter().enumerate() {
+            let (side, vertex) = if left { (l, vl) } else { (r, vr) };
+            s.rho[k] = side.rho;
+            s.u[k] = side.u;
+            s.p[k] = side.p;
+            s.b[k] = side.b;
+            s.du[k] = vertex.du;
+            s.dp[k] = vertex.dp;
+        }
+        s
+    };
+    // The first 32 batches (48 kB, in cache), solved over and over: the whole scene
+    // packed would be a stream from memory, and time that instead.
+    let packed: Vec<(SideLanes, SideLanes)> = sides
+        .chunks_exact(LANES)
+        .take(32)
+        .map(|c| (side_lanes(c, true), side_lanes(c, false)))
+        .collect();
+    let rounds = sides.len() / (packed.len() * LANES).max(1);
+    let clock = Instant::now();
+    let mut sum = 0.0;
+    for _ in 0..rounds {
+        sum += solve_all_lanes(std::hint::black_box(&packed));
+    }
+    std::hint::black_box(sum);
+    clock.elapsed().as_secs_f64() * 1e9 / (rounds * packed.len() * LANES) as f64
+}
+
+/// The sum of u* + P* over every lane of `packed`, AVX2 where the CPU has it.
+fn solve_all_lanes(packed: &[(SideLanes, SideLanes)]) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, all the twin needs.
+        return unsafe { solve_all_lanes_wide(packed) };
+    }
+    solve_all_lanes_body(packed)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn solve_all_lanes_wide(packed: &[(SideLanes, SideLanes)]) -> f64 {
+    solve_all_lanes_body(packed)
+}
+
+#[inline(always)]
+fn solve_all_lanes_body(packed: &[(SideLanes, SideLanes)]) -> f64 {
+    let mut out = ContactLanes::default();
+    let mut sum = 0.0;
+    for (l, r) in packed {
+        two_shock_lanes(l, r, &mut out);
+        for k in 0..LANES {
+            sum += out.u_star[k] + out.p_star[k];
+        }
+    }
+    sum
+}
+
+/// Nanoseconds of one pass over every pair chunk of `hood` (1 thread) with a visitor
+/// that only sums each lane's distance: what every pass pays before its own work.
+fn traversal_ns(hood: &Neighbourhood<3>) -> f64 {
+    let clock = Instant::now();
+    let sum = traverse_all(std::hint::black_box(hood));
+    std::hint::black_box(sum);
+    clock.elapsed().as_secs_f64() * 1e9
+}
+
+/// The distances of every pair, summed, AVX2 where the CPU has it.
+fn traverse_all(hood: &Neighbourhood<3>) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, all the twin needs.
+        return unsafe { traverse_all_wide(hood) };
+    }
+    traverse_all_body(hood)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn traverse_all_wide(hood: &Neighbourhood<3>) -> f64 {
+    traverse_all_body(hood)
+}
+
+#[inline(always)]
+fn traverse_all_body(hood: &Neighbourhood<3>) -> f64 {
+    /// Sums the distances of the lanes it is handed.
+    struct Distances(f64);
+    impl PairVisitor<3> for Distances {
+        #[inline(always)]
+        fn batch(&mut self, b: &PairBatch<3>) {
+            for k in 0..b.len {
+                self.0 += b.r[k];
+            }
+        }
+
+        fn done(&mut self, _: usize) {}
+    }
+    let mut visitor = Distances(0.0);
+    let (n, size) = (hood.n_real, hood.pair_chunk);
+    for first in (0..n).step_by(size) {
+        hood.for_each_chunk_batch(first, (first + size).min(n), &mut visitor);
+    }
+    visitor.0
 }
