@@ -27,3 +27,5 @@ pub mod sph;
 pub mod stability;
 pub mod stages;
 pub mod study;
+#[cfg(test)]
+mod test_random;

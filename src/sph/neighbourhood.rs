@@ -7,7 +7,7 @@
 use rayon::prelude::*;
 
 use super::boundary::{Ghost, Side, WallPlane, mirror_ghosts, wall_planes};
-use super::consistency::{Normaliser, Symmetric};
+use super::consistency::{Normaliser, SOLVE_LANES, Symmetric};
 use super::domain::Domain;
 use super::forward_lists::ForwardLists;
 use super::guard::{Failure, ParticleFailure, first_failure};
@@ -335,6 +335,22 @@ struct NormaliserVisitor<'a, const D: usize> {
     acc: OpenSums<Normaliser<D>>,
     first: usize,
     out: &'a mut [Symmetric<D>],
+    /// Finished sums of consecutive particles from `pending_first` on, waiting to be
+    /// solved together ([`Normaliser::finish_all`]).
+    pending: [Normaliser<D>; SOLVE_LANES],
+    pending_first: usize,
+    pending_len: usize,
+}
+
+impl<const D: usize> NormaliserVisitor<'_, D> {
+    /// Solve the pending sums into `out`.
+    #[inline(always)]
+    fn flush(&mut self) {
+        let at = self.pending_first - self.first;
+        let len = self.pending_len;
+        Normaliser::finish_all(&self.pending[..len], &mut self.out[at..at + len]);
+        self.pending_len = 0;
+    }
 }
 
 impl<const D: usize> PairVisitor<D> for NormaliserVisitor<'_, D> {
@@ -371,7 +387,16 @@ impl<const D: usize> PairVisitor<D> for NormaliserVisitor<'_, D> {
 
     #[inline(always)]
     fn done(&mut self, i: usize) {
-        self.out[i - self.first] = self.acc.take(i).finish();
+        // Particles finish in order (`for_each_chunk_batch`), so the pending ones are
+        // consecutive.
+        if self.pending_len == 0 {
+            self.pending_first = i;
+        }
+        self.pending[self.pending_len] = self.acc.take(i);
+        self.pending_len += 1;
+        if self.pending_len == SOLVE_LANES {
+            self.flush();
+        }
     }
 }
 
@@ -613,8 +638,13 @@ impl<const D: usize> Neighbourhood<D> {
     fn build_lists(&mut self) {
         let n = self.n_real;
         let mut lists = std::mem::take(&mut self.lists);
+        let wide = wide_vectors();
         lists.rebuild(n, |i, out| {
-            self.scan_neighbours(i, |j, _, _, _| out.push(j as u32))
+            wide_or_portable!(
+                wide,
+                self.list_neighbours_wide(i, out),
+                self.list_neighbours(i, out)
+            )
         });
         self.lists = lists;
         self.pair_chunk = pair_chunk(n);
@@ -630,6 +660,18 @@ impl<const D: usize> Neighbourhood<D> {
                 halo.push(i as u32);
             }
         }
+    }
+
+    /// [`Self::list_neighbours`] compiled for AVX2 ([`super::wide`]): the same list.
+    #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2"))]
+    fn list_neighbours_wide(&self, i: usize, out: &mut Vec<u32>) {
+        self.list_neighbours(i, out)
+    }
+
+    /// Push particle i's forward neighbours within the list radius onto `out`.
+    #[inline(always)]
+    fn list_neighbours(&self, i: usize, out: &mut Vec<u32>) {
+        self.scan_neighbours(i, |j, _, _, _| out.push(j as u32))
     }
 
     /// The view of a ghost: its source's, mirrored through its wall.
@@ -790,7 +832,7 @@ impl<const D: usize> Neighbourhood<D> {
 
     /// The cell-list scan behind the neighbour lists: the points j > i within (1 +
     /// SKIN) of their pair support.
-    #[inline]
+    #[inline(always)]
     fn scan_neighbours(&self, i: usize, mut f: impl FnMut(usize, Vector<D>, f64, f64)) {
         let pi = &self.points[i];
         let reach2 = self.reach * self.reach;
@@ -879,8 +921,12 @@ impl<const D: usize> Neighbourhood<D> {
             acc: self.open_sums::<Normaliser<D>>(first, out.len()),
             first,
             out,
+            pending: [Normaliser::default(); SOLVE_LANES],
+            pending_first: first,
+            pending_len: 0,
         };
         self.for_each_chunk_batch(first, first + visitor.out.len(), &mut visitor);
+        visitor.flush();
     }
 
     /// [`Self::chunk_gradients`] compiled for AVX2 ([`super::wide`]): the same bits.

@@ -25,6 +25,23 @@ impl<const D: usize> Positioned<D> for Vector<D> {
 /// Cells per reach along each axis: the stencil spans -SUB..=SUB cells.
 const SUB: usize = 2;
 
+/// Cell `c` of a periodic axis of `n` cells, brought into 0..n: `c.rem_euclid(n)`,
+/// without its integer division where one period's shift suffices (every call but on
+/// an axis of fewer cells than the stencil spans): the list scan does this for every
+/// cell of every particle's block.
+#[inline]
+fn wrap_cell(c: i64, n: i64) -> i64 {
+    if (0..n).contains(&c) {
+        c
+    } else if (-n..0).contains(&c) {
+        c + n
+    } else if (n..2 * n).contains(&c) {
+        c - n
+    } else {
+        c.rem_euclid(n)
+    }
+}
+
 /// Cell lists over a set of points.
 #[derive(Clone, Debug)]
 pub struct CellGrid<const D: usize> {
@@ -137,16 +154,16 @@ impl<const D: usize> CellGrid<D> {
         Ok(())
     }
 
-    #[inline]
+    #[inline(always)]
     fn axis_cell(&self, k: usize, x: f64) -> usize {
         let f = ((x - self.origin[k]) / self.width[k]).floor();
         match self.period[k] {
-            Some(_) => (f as i64).rem_euclid(self.n[k] as i64) as usize,
+            Some(_) => wrap_cell(f as i64, self.n[k] as i64) as usize,
             None => (f.max(0.0) as usize).min(self.n[k] - 1),
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn cell_index(&self, p: &Vector<D>) -> usize {
         // x slowest, like the lattice order, so consecutive particles share cells.
         let mut c = 0;
@@ -157,7 +174,7 @@ impl<const D: usize> CellGrid<D> {
     }
 
     /// Minimum-image displacement b - a.
-    #[inline]
+    #[inline(always)]
     pub fn displacement(&self, a: &Vector<D>, b: &Vector<D>) -> Vector<D> {
         let mut dx = b - a;
         for k in 0..D {
@@ -181,7 +198,7 @@ impl<const D: usize> CellGrid<D> {
     /// Cells are numbered with the last axis fastest, so the cells of one row along it
     /// hold consecutive points: each row of the block is scanned as one or two (where
     /// it wraps) contiguous runs, cut to the cells the reach allows.
-    #[inline]
+    #[inline(always)]
     pub fn for_each_candidate_above<P: Positioned<D>>(
         &self,
         i: usize,
@@ -212,7 +229,7 @@ impl<const D: usize> CellGrid<D> {
             for off in -(SUB as i64)..=SUB as i64 {
                 let mut cc = c + off;
                 if self.period[k].is_some() {
-                    cc = cc.rem_euclid(n);
+                    cc = wrap_cell(cc, n);
                 } else if cc < 0 || cc >= n {
                     continue;
                 }
@@ -235,15 +252,6 @@ impl<const D: usize> CellGrid<D> {
         let last = D - 1;
         let (row_cells, row_gap2) = (&axis_cells[last][..axis_len[last]], &axis_gap2[last]);
         let n_last = self.n[last];
-        let mut scan = |c_lo: usize, c_hi: usize| {
-            let (s, e) = (self.start[c_lo] as usize, self.start[c_hi + 1] as usize);
-            for &j in &self.order[s..e] {
-                let j = j as usize;
-                if j > i {
-                    f(j, self.displacement(xi, points[j].position()));
-                }
-            }
-        };
         // Odometer over the rows (every axis but the last).
         let mut idx = [0usize; D];
         loop {
@@ -264,14 +272,14 @@ impl<const D: usize> CellGrid<D> {
                     run = match run {
                         Some((lo, hi)) if cc == hi + 1 => Some((lo, cc)),
                         Some((lo, hi)) => {
-                            scan(base + lo, base + hi);
+                            self.scan_cells(i, points, base + lo, base + hi, &mut f);
                             Some((cc, cc))
                         }
                         None => Some((cc, cc)),
                     };
                 }
                 if let Some((lo, hi)) = run {
-                    scan(base + lo, base + hi);
+                    self.scan_cells(i, points, base + lo, base + hi, &mut f);
                 }
             }
             let mut k = 0;
@@ -285,6 +293,27 @@ impl<const D: usize> CellGrid<D> {
                 }
                 idx[k] = 0;
                 k += 1;
+            }
+        }
+    }
+
+    /// `f(j, x_j - x_i)` for the points j > i of cells c_lo..=c_hi (one run of a row).
+    /// A method, not a closure, so that it inlines into the callers' wide twins.
+    #[inline(always)]
+    fn scan_cells<P: Positioned<D>>(
+        &self,
+        i: usize,
+        points: &[P],
+        c_lo: usize,
+        c_hi: usize,
+        f: &mut impl FnMut(usize, Vector<D>),
+    ) {
+        let xi = points[i].position();
+        let (s, e) = (self.start[c_lo] as usize, self.start[c_hi + 1] as usize);
+        for &j in &self.order[s..e] {
+            let j = j as usize;
+            if j > i {
+                f(j, self.displacement(xi, points[j].position()));
             }
         }
     }
@@ -376,6 +405,15 @@ mod tests {
             },
             0.08,
         );
+    }
+
+    #[test]
+    fn wrapped_cells_are_the_euclidean_remainder() {
+        for n in 1..12i64 {
+            for c in -40..40i64 {
+                assert_eq!(wrap_cell(c, n), c.rem_euclid(n), "cell {c} of {n}");
+            }
+        }
     }
 
     #[test]

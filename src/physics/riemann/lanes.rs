@@ -100,13 +100,7 @@ mod tests {
     /// vertices coincide (the quadratic's a = 0 and b = 0 cases).
     #[test]
     fn lanes_match_the_scalar_solver() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::test_random::uniform(0x2545_f491_4f6c_dd1du64);
         let side = |next: &mut dyn FnMut() -> f64| RiemannSide {
             rho: 1000.0 + 18_000.0 * next(),
             u: 4000.0 * (next() - 0.5) * if next() < 0.1 { 0.0 } else { 1.0 },
