@@ -29,6 +29,7 @@ use mesoshock::sph::particles::{Materials, State};
 use mesoshock::sph::scheme::{ContactConfig, ContactSph, Order};
 use mesoshock::sph::solver::{Integrator, Solver};
 use mesoshock::sph::timestep::TimeStepRule;
+use mesoshock::sph::wide::wide_vectors;
 use mesoshock::stages::geometry::{build_scene, place_inclusions};
 
 /// The system allocator, counting the bytes in use and their peak, so the benchmark
@@ -414,12 +415,7 @@ fn lanes_solve_ns(sides: &[(RiemannSide, RiemannSide, Vertex, Vertex)]) -> f64 {
         let mut s = SideLanes::default();
         for (k, (l, r, vl, vr)) in chunk.iter().enumerate() {
             let (side, vertex) = if left { (l, vl) } else { (r, vr) };
-            s.rho[k] = side.rho;
-            s.u[k] = side.u;
-            s.p[k] = side.p;
-            s.b[k] = side.b;
-            s.du[k] = vertex.du;
-            s.dp[k] = vertex.dp;
+            s.set(k, side, vertex);
         }
         s
     };
@@ -443,8 +439,8 @@ fn lanes_solve_ns(sides: &[(RiemannSide, RiemannSide, Vertex, Vertex)]) -> f64 {
 /// The sum of u* + P* over every lane of `packed`, AVX2 where the CPU has it.
 fn solve_all_lanes(packed: &[(SideLanes, SideLanes)]) -> f64 {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2, all the twin needs.
+    if wide_vectors() {
+        // SAFETY: `wide_vectors` found AVX2 on this CPU, all the twin needs.
         return unsafe { solve_all_lanes_wide(packed) };
     }
     solve_all_lanes_body(packed)
@@ -481,8 +477,8 @@ fn traversal_ns(hood: &Neighbourhood<3>) -> f64 {
 /// The distances of every pair, summed, AVX2 where the CPU has it.
 fn traverse_all(hood: &Neighbourhood<3>) -> f64 {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2, all the twin needs.
+    if wide_vectors() {
+        // SAFETY: `wide_vectors` found AVX2 on this CPU, all the twin needs.
         return unsafe { traverse_all_wide(hood) };
     }
     traverse_all_body(hood)

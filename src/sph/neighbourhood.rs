@@ -335,20 +335,20 @@ struct NormaliserVisitor<'a, const D: usize> {
     acc: OpenSums<Normaliser<D>>,
     first: usize,
     out: &'a mut [Symmetric<D>],
-    /// Finished sums of consecutive particles from `pending_first` on, waiting to be
-    /// solved together ([`Normaliser::finish_all`]).
+    /// Finished sums of the last particles done, in order, waiting to be solved
+    /// together ([`Normaliser::finish_all`]).
     pending: [Normaliser<D>; SOLVE_LANES],
-    pending_first: usize,
     pending_len: usize,
 }
 
 impl<const D: usize> NormaliserVisitor<'_, D> {
-    /// Solve the pending sums into `out`.
+    /// Solve the pending sums into `out`, whose first `done` particles are finished:
+    /// particles finish in order (`for_each_chunk_batch`), so the pending ones are the
+    /// last of those.
     #[inline(always)]
-    fn flush(&mut self) {
-        let at = self.pending_first - self.first;
+    fn flush(&mut self, done: usize) {
         let len = self.pending_len;
-        Normaliser::finish_all(&self.pending[..len], &mut self.out[at..at + len]);
+        Normaliser::finish_all(&self.pending[..len], &mut self.out[done - len..done]);
         self.pending_len = 0;
     }
 }
@@ -358,6 +358,7 @@ impl<const D: usize> PairVisitor<D> for NormaliserVisitor<'_, D> {
     fn batch(&mut self, batch: &PairBatch<D>) {
         let points = &self.hood.points;
         let i = batch.i;
+        let vol_i = points[i].vol;
         // The moment weight w = V r |W'| of each lane, at each end: each end weighs
         // the other's volume (a loop without branches, vectorised).
         let mut vol_j = [0.0; LANES];
@@ -368,7 +369,7 @@ impl<const D: usize> PairVisitor<D> for NormaliserVisitor<'_, D> {
         for k in 0..LANES {
             let w = -WendlandC2::<D>::dw_dr(batch.r[k], batch.h[k]) * batch.r[k];
             w_i[k] = w * vol_j[k];
-            w_j[k] = w * points[i].vol;
+            w_j[k] = w * vol_i;
         }
         // n (x) n is the same from both ends. The lower end's sums stay local over the
         // batch (j > i: no lane touches them).
@@ -387,15 +388,10 @@ impl<const D: usize> PairVisitor<D> for NormaliserVisitor<'_, D> {
 
     #[inline(always)]
     fn done(&mut self, i: usize) {
-        // Particles finish in order (`for_each_chunk_batch`), so the pending ones are
-        // consecutive.
-        if self.pending_len == 0 {
-            self.pending_first = i;
-        }
         self.pending[self.pending_len] = self.acc.take(i);
         self.pending_len += 1;
         if self.pending_len == SOLVE_LANES {
-            self.flush();
+            self.flush(i + 1 - self.first);
         }
     }
 }
@@ -922,11 +918,10 @@ impl<const D: usize> Neighbourhood<D> {
             first,
             out,
             pending: [Normaliser::default(); SOLVE_LANES],
-            pending_first: first,
             pending_len: 0,
         };
         self.for_each_chunk_batch(first, first + visitor.out.len(), &mut visitor);
-        visitor.flush();
+        visitor.flush(visitor.out.len());
     }
 
     /// [`Self::chunk_gradients`] compiled for AVX2 ([`super::wide`]): the same bits.

@@ -272,14 +272,14 @@ impl<const D: usize> CellGrid<D> {
                     run = match run {
                         Some((lo, hi)) if cc == hi + 1 => Some((lo, cc)),
                         Some((lo, hi)) => {
-                            self.scan_cells(i, points, base + lo, base + hi, &mut f);
+                            self.scan_cells(i, xi, points, base + lo, base + hi, &mut f);
                             Some((cc, cc))
                         }
                         None => Some((cc, cc)),
                     };
                 }
                 if let Some((lo, hi)) = run {
-                    self.scan_cells(i, points, base + lo, base + hi, &mut f);
+                    self.scan_cells(i, xi, points, base + lo, base + hi, &mut f);
                 }
             }
             let mut k = 0;
@@ -297,18 +297,19 @@ impl<const D: usize> CellGrid<D> {
         }
     }
 
-    /// `f(j, x_j - x_i)` for the points j > i of cells c_lo..=c_hi (one run of a row).
+    /// `f(j, x_j - x_i)` for the points j > i of cells c_lo..=c_hi (one run of a row),
+    /// `xi` being point i's position.
     /// A method, not a closure, so that it inlines into the callers' wide twins.
     #[inline(always)]
     fn scan_cells<P: Positioned<D>>(
         &self,
         i: usize,
+        xi: &Vector<D>,
         points: &[P],
         c_lo: usize,
         c_hi: usize,
         f: &mut impl FnMut(usize, Vector<D>),
     ) {
-        let xi = points[i].position();
         let (s, e) = (self.start[c_lo] as usize, self.start[c_hi + 1] as usize);
         for &j in &self.order[s..e] {
             let j = j as usize;

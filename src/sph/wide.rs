@@ -2,10 +2,11 @@
 //! time where the CPU has them: the lane loops ([`super::pair_batch`]) then run four
 //! pairs an instruction instead of two. Each such loop is an `#[inline(always)]`
 //! function with a thin `#[target_feature(enable = "avx2")]` twin that calls it, so
-//! the whole loop is compiled again with the wider instructions. The build stays portable (no target-cpu flag)
-//! and the bits stay the same: both versions perform the same IEEE operations (no
-//! fused multiply-add is enabled, and Rust never contracts a * b + c), which
-//! tests/threads_bitwise.rs checks on a suspension scene with the wide path on and off.
+//! the whole loop is compiled again with the wider instructions. The build stays
+//! portable (no target-cpu flag) and the bits stay the same: both versions perform the
+//! same IEEE operations (no fused multiply-add is enabled, and Rust never contracts
+//! a * b + c), which tests/threads_bitwise.rs checks on a suspension scene with the
+//! wide path on and off.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 

@@ -5,6 +5,7 @@
 //! A pair with a side of B <= 0 (the acoustic fallback) is left to the caller.
 
 use super::dukowicz::{Curve, two_shock_curves};
+use super::{RiemannSide, Vertex};
 
 /// Pairs per batch: a particle's forward list within support is about 13 pairs in 3D.
 pub const LANES: usize = 16;
@@ -38,6 +39,19 @@ impl Default for SideLanes {
             du: [1.0; LANES],
             dp: [0.25; LANES],
         }
+    }
+}
+
+impl SideLanes {
+    /// Put `side`, with its curve's `vertex`, in lane k.
+    #[inline]
+    pub fn set(&mut self, k: usize, side: &RiemannSide, vertex: &Vertex) {
+        self.rho[k] = side.rho;
+        self.u[k] = side.u;
+        self.p[k] = side.p;
+        self.b[k] = side.b;
+        self.du[k] = vertex.du;
+        self.dp[k] = vertex.dp;
     }
 }
 
@@ -82,18 +96,7 @@ pub fn two_shock_lanes(l: &SideLanes, r: &SideLanes, out: &mut ContactLanes) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::riemann::{RiemannSide, Vertex, solve_with_vertices};
-
-    /// A side in lane k of `lanes` from a scalar side.
-    fn put(lanes: &mut SideLanes, k: usize, s: &RiemannSide) {
-        let v = Vertex::of(s);
-        lanes.rho[k] = s.rho;
-        lanes.u[k] = s.u;
-        lanes.p[k] = s.p;
-        lanes.b[k] = s.b;
-        lanes.du[k] = v.du;
-        lanes.dp[k] = v.dp;
-    }
+    use crate::physics::riemann::solve_with_vertices;
 
     /// Bit for bit the scalar solver, on random pairs spanning rarefactions, strong
     /// shocks, equal states, tension and both materials' scales, and on pairs whose
@@ -136,8 +139,8 @@ mod tests {
         for batch in pairs.chunks(LANES) {
             let (mut l, mut r) = (SideLanes::default(), SideLanes::default());
             for (k, (a, b)) in batch.iter().enumerate() {
-                put(&mut l, k, a);
-                put(&mut r, k, b);
+                l.set(k, a, &Vertex::of(a));
+                r.set(k, b, &Vertex::of(b));
             }
             let mut out = ContactLanes::default();
             two_shock_lanes(&l, &r, &mut out);
