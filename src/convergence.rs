@@ -230,8 +230,7 @@ pub fn orders_table(lines: &[Line]) -> String {
 pub fn write(lines: &[Line], along: &str, dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let csv = dir.join("convergence.csv");
-    std::fs::write(&csv, points_csv(lines, along))
-        .map_err(|e| format!("{}: {e}", csv.display()))?;
+    crate::engine::atomic::write(&csv, points_csv(lines, along))?;
     let names = |get: &dyn Fn(&Line) -> &str| {
         let mut out: Vec<String> = vec![];
         for l in lines {

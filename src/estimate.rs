@@ -10,8 +10,6 @@ use crate::config::{OrderName, PipelineConfig, resolve};
 use crate::io::schema::PROFILE_VARS;
 use crate::physics::hugoniot::shock_from_reference;
 use crate::physics::mixture::contact_time;
-use crate::stages::average::Bins;
-use crate::stages::geometry::lattice_shape;
 use std::fmt;
 
 /// Solver memory per particle in 3D, bytes: the peak of a step, state plus scratch
@@ -36,19 +34,27 @@ const THROUGHPUT: [[f64; 2]; 2] = [[2.8e5, 5.0e5], [1.8e5, 3.3e5]];
 /// about two).
 const SIGNAL_OVER_SHOCK_SPEED: [f64; 2] = [1.39, 2.58];
 
-/// The cost of one pipeline's impact.
+/// The cost of one pipeline's impact. Counts are floating point so that an absurd
+/// request (a box of 1e308 m) is reported as the number it is, not wrapped round.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Estimate {
     /// Particles in the lattice.
-    pub particles: u64,
+    pub particles: f64,
     /// Lattice nodes along x and across each periodic axis.
-    pub shape: (usize, usize),
+    pub shape: (f64, f64),
+    /// The lattice spacing, m.
+    pub spacing: f64,
     /// Dimensions.
     pub dims: u8,
-    /// Solver memory, bytes.
+    /// Memory at the peak of the run, bytes: the solver's, or the average stage's
+    /// profiles if larger.
     pub memory: f64,
     /// The impact's output file, bytes.
     pub output: f64,
+    /// Every stage's output together, bytes.
+    pub outputs: f64,
+    /// Snapshots the impact writes (the requested ones and t_end).
+    pub snapshots: f64,
     /// Steps to t_end.
     pub steps: f64,
     /// Wall time of the impact at the measured throughput, s.
@@ -60,8 +66,11 @@ pub struct Estimate {
 /// The estimate for `c` on `threads` threads.
 pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> {
     let g = &c.geometry;
-    let (spacing, nx, ny) = lattice_shape(g);
-    let particles = nx as u64 * (ny as u64).pow(u32::from(g.dims.saturating_sub(1)));
+    let spacing = g.diameter / g.particles_per_diameter as f64;
+    // As the geometry stage rounds them (lattice_shape), without its integer casts.
+    let nx = ((g.fluid_length + g.suspension_length) / spacing).round();
+    let ny = (g.cross_section / spacing).round();
+    let particles = nx * ny.powi(i32::from(g.dims) - 1);
     let fluid =
         resolve(&g.fluid, &c.materials).ok_or_else(|| format!("unknown material '{}'", g.fluid))?;
     let i = &c.impact;
@@ -97,20 +106,31 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
         0 | 1 => THROUGHPUT[order][0],
         t => THROUGHPUT[order][1] * t as f64 / 2.0,
     } / i.smoothing.powi(g.dims as i32);
-    let n = particles as f64;
+    let n = particles;
     // Each snapshot: position, velocity (D each), density, energy; mass and material once.
     let per_snapshot = n * (2 * g.dims as usize + 2) as f64 * 8.0;
     let records = i.series_count as f64 + 1.0;
-    let series_bins = Bins::of(c, i.series_bin_width).count;
+    // As Bins::of counts them, in floating point.
+    let length = g.fluid_length + g.suspension_length;
+    let bins = |width: f64| ((length / (width * g.diameter)) - 1e-9).ceil().max(1.0);
+    let series_bins = bins(i.series_bin_width);
+    let snapshots = (i.snapshots.len() + 1) as f64;
+    // The history (one row of HISTORY_COLS a step) and the time series stay in memory.
+    let history = steps * 64.0;
+    let series = records * (1.0 + PROFILE_VARS.len() as f64 * series_bins) * 8.0;
+    let output = per_snapshot * snapshots + n * 9.0 + history + series;
+    // The average stage holds every snapshot's profiles.
+    let profiles = snapshots * PROFILE_VARS.len() as f64 * bins(c.average.bin_width) * 8.0;
     Ok(Estimate {
         particles,
         shape: (nx, ny),
+        spacing,
         dims: g.dims,
-        memory: n * BYTES_PER_PARTICLE[order],
-        output: per_snapshot * (i.snapshots.len() + 1) as f64
-            + n * 9.0
-            + steps * 64.0
-            + records * (1 + PROFILE_VARS.len() * series_bins) as f64 * 8.0,
+        memory: (n * BYTES_PER_PARTICLE[order] + history + series).max(profiles),
+        output,
+        // Geometry and relax hold one state each; average its profiles, analysis less.
+        outputs: output + 2.0 * (per_snapshot + n * 9.0) + 2.0 * profiles,
+        snapshots,
         steps,
         seconds: steps * n / rate,
         threads: threads.max(1),
@@ -130,8 +150,17 @@ fn duration(s: f64) -> String {
     }
 }
 
+/// A count as an integer, or in powers of ten where it is too large to read as one.
+fn count(n: f64) -> String {
+    if n < 1e12 {
+        format!("{n:.0}")
+    } else {
+        format!("{n:.2e}")
+    }
+}
+
 /// Bytes in GB or MB.
-fn size(b: f64) -> String {
+pub fn size(b: f64) -> String {
     if b >= 1e9 {
         format!("{:.1} GB", b / 1e9)
     } else {
@@ -141,13 +170,17 @@ fn size(b: f64) -> String {
 
 impl fmt::Display for Estimate {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        let (nx, ny) = self.shape;
+        let (nx, ny) = (count(self.shape.0), count(self.shape.1));
         let lattice = match self.dims {
-            1 => format!("{nx}"),
+            1 => nx,
             2 => format!("{nx} x {ny}"),
             _ => format!("{nx} x {ny} x {ny}"),
         };
-        writeln!(f, "particles: {} ({lattice} lattice)", self.particles)?;
+        writeln!(
+            f,
+            "particles: {} ({lattice} lattice)",
+            count(self.particles)
+        )?;
         writeln!(
             f,
             "memory: about {} for the solver; the impact's output about {} (twice that on disk until it is published)",
@@ -158,7 +191,7 @@ impl fmt::Display for Estimate {
             f,
             "impact: about {:.2e} steps, {:.2e} particle-steps: about {} on {} thread{} at the measured throughput (estimate good to about a factor of two)",
             self.steps,
-            self.steps * self.particles as f64,
+            self.steps * self.particles,
             duration(self.seconds),
             self.threads,
             if self.threads == 1 { "" } else { "s" }
@@ -182,7 +215,7 @@ mod tests {
     #[test]
     fn default_pipeline_matches_what_it_runs() {
         let e = estimate(&pipeline("pipeline.yaml"), 2).unwrap();
-        assert_eq!(e.particles, 10_368);
+        assert_eq!(e.particles, 10_368.0);
         assert!((e.steps - 414.0).abs() < 10.0, "{}", e.steps);
     }
 
@@ -190,8 +223,8 @@ mod tests {
     #[test]
     fn paper_full_is_the_papers_particle_count() {
         let e = estimate(&pipeline("experiments/paper-full.yaml"), 2).unwrap();
-        assert_eq!(e.shape, (6750, 60));
-        assert_eq!(e.particles, 24_300_000);
+        assert_eq!(e.shape, (6750.0, 60.0));
+        assert_eq!(e.particles, 24_300_000.0);
     }
 
     #[test]

@@ -14,6 +14,8 @@
 //! - an unphysical state stops the run with an error naming step, time, particle,
 //!   material and values, never NaN output.
 
+#[macro_use]
+pub mod console;
 pub mod cli;
 pub mod config;
 pub mod convergence;
@@ -23,6 +25,7 @@ pub mod figures;
 pub mod io;
 pub mod physics;
 pub mod report;
+pub mod resources;
 pub mod sph;
 pub mod stability;
 pub mod stages;

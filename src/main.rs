@@ -5,7 +5,7 @@ use clap::Parser;
 fn main() {
     let cli = mesoshock::cli::Cli::parse();
     if let Err(f) = mesoshock::cli::run(cli) {
-        eprintln!("error: {}", f.message);
+        mesoshock::note!("error: {}", f.message);
         std::process::exit(f.code);
     }
 }

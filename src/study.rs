@@ -274,7 +274,7 @@ impl Summary {
     pub fn write(&self, dir: &Path, experiment: &Path) -> Result<(), String> {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         let csv = dir.join("summary.csv");
-        std::fs::write(&csv, self.csv()).map_err(|e| format!("{}: {e}", csv.display()))?;
+        crate::engine::atomic::write(&csv, self.csv())?;
         // NetCDF: numeric swept parameters and every number on a `run` dimension.
         let mut names: Vec<(String, String, Vec<f64>)> = vec![];
         for (p, name) in self.parameters.iter().enumerate() {

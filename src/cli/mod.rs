@@ -9,6 +9,7 @@ mod vtk;
 
 use crate::config;
 use crate::engine::key::Key;
+use crate::engine::lock::Lease;
 use crate::engine::runner::{Outcome, Pipeline, RunOptions};
 use crate::engine::stage::Breakdown;
 use crate::engine::store::{Lookup, Store};
@@ -49,6 +50,8 @@ pub enum Command {
         /// time at the measured throughput), run nothing.
         #[arg(long)]
         dry_run: bool,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Run every run of an experiment's sweep, sharing cached stages; write its summary
     /// (CSV and NetCDF) and plots under <artifacts>/studies/<name>/.
@@ -64,15 +67,21 @@ pub enum Command {
         /// List the runs and their analysis keys, run nothing.
         #[arg(long)]
         dry_run: bool,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Redraw the figures of a pipeline or experiment from the cache, computing nothing.
     Figures {
         /// A pipeline or experiment file.
         #[arg(default_value = "pipeline.yaml")]
         file: PathBuf,
-        /// The cache folder.
+        /// The cache folder (only read).
         #[arg(long, default_value = "artifacts")]
         artifacts: PathBuf,
+        /// Where the figures go, as figures/<key>/ and studies/<name>/ (default: the
+        /// cache folder; give another for a read-only cache).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Export a stage's particles from the cache to VTK for ParaView, computing nothing:
     /// impact's snapshots as snapshot_NNN.vtu and a snapshots.pvd time series, or the
@@ -129,6 +138,79 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// What a run may take of the machine (see [`crate::resources`]).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct LimitArgs {
+    /// Run even what the estimate says exceeds the machine's memory or disk.
+    #[arg(long)]
+    pub ignore_limits: bool,
+    /// The memory a run may use, GB (default: what the machine has available).
+    #[arg(long, value_name = "GB")]
+    pub max_memory: Option<f64>,
+    /// The disk the cache may take, GB (default: the free space where it is).
+    #[arg(long, value_name = "GB")]
+    pub max_disk: Option<f64>,
+}
+
+impl LimitArgs {
+    /// The limits for a cache at `artifacts`; a limit that is not a positive number is
+    /// bad input.
+    fn limits(&self, artifacts: &Path) -> Result<crate::resources::Limits, Failure> {
+        for (flag, v) in [
+            ("--max-memory", self.max_memory),
+            ("--max-disk", self.max_disk),
+        ] {
+            if let Some(v) = v
+                && !(v.is_finite() && v > 0.0)
+            {
+                return Err(bad(format!("{flag} {v}: give a positive number of GB")));
+            }
+        }
+        Ok(crate::resources::Limits::of_machine(
+            artifacts,
+            self.max_memory,
+            self.max_disk,
+        ))
+    }
+}
+
+/// The estimate of pipeline `cfg` (file `file`), refused if it is degenerate or
+/// exceeds `limits` (unless they are to be ignored, when it is only said).
+fn guarded_estimate(
+    cfg: &config::PipelineConfig,
+    file: &Path,
+    threads: usize,
+    limits: &crate::resources::Limits,
+    ignore: bool,
+) -> Result<crate::estimate::Estimate, Failure> {
+    use crate::resources::{Refusal, check_run};
+    let e = crate::estimate::estimate(cfg, threads)
+        .map_err(|m| bad(format!("{}: {m}", file.display())))?;
+    match check_run(&e, limits) {
+        Ok(()) => Ok(e),
+        Err(Refusal::TooLarge(m)) if ignore => {
+            note!("{}: {m}; going on (--ignore-limits)", file.display());
+            Ok(e)
+        }
+        Err(r) => Err(bad(format!("{}: {r}", file.display()))),
+    }
+}
+
+/// The threads a command may use: 1 to four times the cores (more only slows a run,
+/// and each costs a stack).
+fn threads_or_cores(threads: Option<usize>) -> Result<usize, Failure> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match threads {
+        None => Ok(cores),
+        Some(0) => Err(bad("--threads 0: give at least one thread")),
+        Some(t) if t > 4 * cores => Err(bad(format!(
+            "--threads {t}: more than four times this machine's {cores} cores cannot make a \
+             run faster"
+        ))),
+        Some(t) => Ok(t),
+    }
 }
 
 /// A failure with its exit code.
@@ -234,16 +316,17 @@ fn pipeline_of(cfg: &config::PipelineConfig) -> Result<(Pipeline, Vec<Key>), Fai
 /// thread and netCDF turns it off only on the thread that first opens a file, so all
 /// file work happens on one thread and only the solver's loops fan out.
 fn pool(threads: Option<usize>) -> Result<usize, Failure> {
-    let threads = threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
+    let threads = threads_or_cores(threads)?;
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build_global()
         .map_err(|e| bad(format!("--threads {threads}: {e}")))?;
     Ok(threads)
+}
+
+/// The lease of the key locks, from the environment.
+fn lease() -> Result<Lease, Failure> {
+    Lease::from_env().map_err(bad)
 }
 
 fn open_store(dir: &std::path::Path) -> Result<Store, Failure> {
@@ -260,20 +343,29 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             force,
             threads,
             dry_run,
+            limits,
         } => {
             let (cfg, p, keys) = load_pipeline(&pipeline)?;
+            let bounds = limits.limits(&artifacts)?;
             if dry_run {
                 for (s, k) in p.stages.iter().zip(&keys) {
-                    println!("{}: key {k}", s.name());
+                    out!("{}: key {k}", s.name());
                 }
-                let threads = threads
-                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-                let e = crate::estimate::estimate(&cfg, threads).map_err(|message| Failure {
-                    code: 2,
-                    message: format!("{}: {message}", pipeline.display()),
-                })?;
-                println!("{e}");
+                let threads = threads_or_cores(threads)?;
+                let e = guarded_estimate(&cfg, &pipeline, threads, &bounds, true)?;
+                out!("{e}");
                 return Ok(());
+            }
+            let all_cached = {
+                let store = Store::open_read_only(&artifacts);
+                p.stages
+                    .iter()
+                    .zip(&keys)
+                    .all(|(s, k)| matches!(store.lookup(s.name(), k), Lookup::Valid(_)))
+            };
+            if !all_cached {
+                let t = threads_or_cores(threads)?;
+                guarded_estimate(&cfg, &pipeline, t, &bounds, limits.ignore_limits)?;
             }
             let store = open_store(&artifacts)?;
             let threads = pool(threads)?;
@@ -281,9 +373,10 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
                 force,
                 until,
                 threads,
+                lease: lease()?,
             };
             let reports = p
-                .run(&store, &options, |line| eprintln!("{line}"))
+                .run(&store, &options, |line| note!("{line}"))
                 .map_err(|e| Failure {
                     code: if e.stage.is_empty() { 2 } else { 1 },
                     message: e.to_string(),
@@ -293,13 +386,13 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
                 .filter(|r| r.outcome != Outcome::Cached)
                 .count();
             for r in &reports {
-                println!("{}: {}", r.stage, r.output.display());
+                out!("{}: {}", r.stage, r.output.display());
             }
             if computed == 0 {
-                println!("nothing to compute: every stage came from the cache");
+                out!("nothing to compute: every stage came from the cache");
             }
             if reports.iter().any(|r| r.stage == "analysis") {
-                study::draw(&cfg, &study::Outputs::of(&reports), &store)
+                study::draw(&cfg, &study::Outputs::of(&reports), store.root())
                     .map_err(|message| Failure { code: 1, message })?;
             }
             Ok(())
@@ -309,8 +402,13 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             artifacts,
             threads,
             dry_run,
-        } => study::run_study(&experiment, &artifacts, threads, dry_run),
-        Command::Figures { file, artifacts } => study::figures(&file, &artifacts),
+            limits,
+        } => study::run_study(&experiment, &artifacts, threads, dry_run, &limits),
+        Command::Figures {
+            file,
+            artifacts,
+            out,
+        } => study::figures(&file, &artifacts, out.as_deref()),
         Command::Vtk {
             pipeline,
             artifacts,
@@ -334,7 +432,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             json,
         } => {
             let (_, p, keys) = load_pipeline(&pipeline)?;
-            let store = open_store(&artifacts)?;
+            let store = Store::open_read_only(&artifacts);
             let mut rows = Vec::new();
             for (s, k) in p.stages.iter().zip(&keys) {
                 let state = match store.lookup(s.name(), k) {
@@ -355,7 +453,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
                 rows.push(row);
             }
             if json {
-                println!("{}", serde_json::to_string_pretty(&rows).expect("json"));
+                out!("{}", serde_json::to_string_pretty(&rows).expect("json"));
             } else {
                 for r in &rows {
                     if let Some(changed) = r.get("changed").and_then(|c| c.as_array()) {
@@ -366,10 +464,10 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
                                 changed.iter().filter_map(|c| c.as_str()).collect();
                             items.join(", ")
                         };
-                        println!("{:<10} stale    {what}", r["stage"].as_str().unwrap_or(""));
+                        out!("{:<10} stale    {what}", r["stage"].as_str().unwrap_or(""));
                         continue;
                     }
-                    println!(
+                    out!(
                         "{:<10} {:<9} {}",
                         r["stage"].as_str().unwrap_or(""),
                         r["state"].as_str().unwrap_or(""),
@@ -389,7 +487,7 @@ fn show(
     artifacts: &std::path::Path,
     json: bool,
 ) -> Result<(), Failure> {
-    let store = open_store(artifacts)?;
+    let store = Store::open_read_only(artifacts);
     let (stage, key) = if what.len() == 64 && what.chars().all(|c| c.is_ascii_hexdigit()) {
         let stage = store
             .stage_holding(&Key(what.to_string()))
@@ -428,31 +526,31 @@ fn show(
             .map(|(k, v)| (k, serde_json::Value::String(v)))
             .collect();
         let doc = serde_json::json!({"manifest": manifest, "output": output, "attributes": attrs});
-        println!("{}", serde_json::to_string_pretty(&doc).expect("json"));
+        out!("{}", serde_json::to_string_pretty(&doc).expect("json"));
     } else {
-        println!("{stage} {key}\noutput {}", output.display());
-        println!(
+        out!("{stage} {key}\noutput {}", output.display());
+        out!(
             "computed {:.1} s on {}",
             manifest.finished - manifest.started,
             manifest.host
         );
         for (k, v) in attrs {
             if k != "parameters" {
-                println!("{k}: {v}");
+                out!("{k}: {v}");
             }
         }
-        println!("parameters: {}", manifest.params);
+        out!("parameters: {}", manifest.params);
     }
     Ok(())
 }
 
-/// Remove every artifact (and set-aside copy) whose key no given pipeline uses.
+/// Remove every artifact (and set-aside copy) whose key no given pipeline uses, in a
+/// marked cache only, never through a link, never of a key a run holds now.
 /// Unfinished folders of unused keys go too; those of used keys stay, to be resumed.
 fn gc(pipelines: &[PathBuf], artifacts: &std::path::Path, dry_run: bool) -> Result<(), Failure> {
     let mut keep = std::collections::HashSet::new();
     for p in pipelines {
-        let text = std::fs::read_to_string(p)
-            .map_err(|e| bad(format!("{}: cannot read: {e}", p.display())))?;
+        let text = config::read(p).map_err(|e| bad(e.to_string()))?;
         let configs = if crate::config::experiment::is_experiment(&text) {
             crate::config::experiment::load_experiment(p)
                 .map_err(|e| bad(e.to_string()))?
@@ -469,59 +567,20 @@ fn gc(pipelines: &[PathBuf], artifacts: &std::path::Path, dry_run: bool) -> Resu
             }
         }
     }
-    let store = open_store(artifacts)?;
-    let mut removed = 0;
-    let subfolders = |dir: &std::path::Path| -> std::io::Result<Vec<PathBuf>> {
-        Ok(std::fs::read_dir(dir)?
-            .filter_map(|e| e.ok())
-            .map(|e| e.path())
-            .filter(|p| p.is_dir())
-            .collect())
-    };
-    // Keyed folders: <stage>/<key>, and one level down the VTK exports
-    // (vtk/<stage>/<key>/) and the failure records (failures/<stage>/<key>.json).
-    let mut stage_dirs = vec![];
-    for dir in subfolders(store.root()).map_err(|e| bad(format!("{}: {e}", artifacts.display())))? {
-        match dir.file_name().and_then(|n| n.to_str()) {
-            Some("vtk" | "failures") => stage_dirs.extend(subfolders(&dir).unwrap_or_default()),
-            _ => stage_dirs.push(dir),
-        }
+    let c = crate::engine::gc::collect(artifacts, &keep, dry_run, lease()?).map_err(bad)?;
+    for (path, why) in &c.kept {
+        out!("keeping {}: {why}", path.display());
     }
-    for stage in &stage_dirs {
-        for entry in std::fs::read_dir(stage)
-            .into_iter()
-            .flatten()
-            .filter_map(|e| e.ok())
-        {
-            let name = entry.file_name().to_string_lossy().into_owned();
-            let key = name.split('.').next().unwrap_or("");
-            if key.len() != 64
-                || name.ends_with(".lock")
-                || (keep.contains(key) && !name.contains(".corrupt-"))
-            {
-                continue;
-            }
-            println!(
-                "{} {}",
-                if dry_run { "would remove" } else { "removing" },
-                entry.path().display()
-            );
-            if !dry_run {
-                let r = if entry.path().is_dir() {
-                    std::fs::remove_dir_all(entry.path())
-                } else {
-                    std::fs::remove_file(entry.path())
-                };
-                r.map_err(|e| Failure {
-                    code: 1,
-                    message: format!("{}: {e}", entry.path().display()),
-                })?;
-            }
-            removed += 1;
-        }
+    for path in &c.removed {
+        out!(
+            "{} {}",
+            if dry_run { "would remove" } else { "removed" },
+            path.display()
+        );
     }
-    println!(
-        "{removed} entries {}",
+    out!(
+        "{} entries {}",
+        c.removed.len(),
         if dry_run {
             "would be removed"
         } else {

@@ -14,6 +14,7 @@ use crate::config::experiment::{Experiment, Stability};
 use crate::engine::runner::RunOptions;
 use crate::engine::store::Store;
 use crate::stability::{self, Entry, Outcome};
+use std::path::Path;
 
 /// The entry of every run of `exp`, computing what the cache lacks when `compute`
 /// (else a run with neither a failure record nor an analysis is named and exit 1).
@@ -31,7 +32,7 @@ pub fn entries(
         let what = format!("run {}/{}: {}", k + 1, exp.runs.len(), r.describe());
         let (outcome, source) = match recorded_failure(store, &p, &keys) {
             Some((stage, path, b)) => {
-                eprintln!("{what}: recorded failure in {stage} ({})", b.kind);
+                note!("{what}: recorded failure in {stage} ({})", b.kind);
                 (Outcome::failed(&stage, &b), path)
             }
             None if !compute => {
@@ -40,8 +41,8 @@ pub fn entries(
                 (o, analysis)
             }
             None => {
-                eprintln!("{what}");
-                match p.run(store, options, |line| eprintln!("{line}")) {
+                note!("{what}");
+                match p.run(store, options, |line| note!("{line}")) {
                     Ok(reports) => {
                         let analysis = reports
                             .iter()
@@ -65,7 +66,7 @@ pub fn entries(
                             });
                         };
                         let path = record_breakdown(store, &p, &keys, &e.stage, b)?;
-                        eprintln!("{what}: {} failed ({}): {}", e.stage, b.kind, b.message);
+                        note!("{what}: {} failed ({}): {}", e.stage, b.kind, b.message);
                         (Outcome::failed(&e.stage, b), path)
                     }
                 }
@@ -85,15 +86,15 @@ pub fn entries(
 }
 
 /// Write the table, the CFL limits and the charts of a stability study.
-pub fn write(exp: &Experiment, entries: &[Entry], store: &Store) -> Result<(), Failure> {
-    let dir = study_dir(store, &exp.file);
+pub fn write(exp: &Experiment, entries: &[Entry], out: &Path) -> Result<(), Failure> {
+    let dir = study_dir(out, &exp.file).map_err(failed)?;
     let limits = stability::cfl_limits(entries);
     stability::write(entries, &limits, &dir, &exp.file).map_err(failed)?;
-    println!("stability: {}", dir.join("stability.csv").display());
-    println!("stability: {}", dir.join("stability.nc").display());
-    print!("{}", stability::limits_table(&limits));
+    out!("stability: {}", dir.join("stability.csv").display());
+    out!("stability: {}", dir.join("stability.nc").display());
+    crate::console::out_text(&stability::limits_table(&limits));
     for stem in stability::figures(entries, &limits, &dir).map_err(failed)? {
-        println!("figure: {}.png", stem.display());
+        out!("figure: {}.png", stem.display());
     }
     Ok(())
 }
@@ -106,11 +107,11 @@ pub fn run(
     options: &RunOptions,
 ) -> Result<(), Failure> {
     let entries = entries(exp, st, store, options, true)?;
-    write(exp, &entries, store)
+    write(exp, &entries, store.root())
 }
 
 /// `figures` of a stability experiment: from the cache alone.
-pub fn redraw(exp: &Experiment, st: &Stability, store: &Store) -> Result<(), Failure> {
+pub fn redraw(exp: &Experiment, st: &Stability, store: &Store, out: &Path) -> Result<(), Failure> {
     let entries = entries(exp, st, store, &RunOptions::default(), false)?;
-    write(exp, &entries, store)
+    write(exp, &entries, out)
 }

@@ -9,8 +9,8 @@
 //! (exit 2), and any other failure (a disk, a corrupt artifact) at once (exit 1).
 
 use super::{
-    Failure, bad, cached_output, failed, open_store, pipeline_of, pool, record_breakdown,
-    recorded_failure,
+    Failure, LimitArgs, bad, cached_output, failed, guarded_estimate, open_store, pipeline_of,
+    pool, record_breakdown, recorded_failure, threads_or_cores,
 };
 use crate::config::experiment::{Experiment, is_experiment, load_experiment};
 use crate::config::{self, PipelineConfig};
@@ -24,14 +24,38 @@ use crate::stages::registry;
 use crate::study::{self, RunFiles, RunResult, describe_breakdown};
 use std::path::{Path, PathBuf};
 
-/// Where a study's summary and plots go: <artifacts>/studies/<experiment file stem>/.
-pub fn study_dir(store: &Store, experiment: &Path) -> PathBuf {
+/// Where a study's summary and plots go: `<out>/studies/<experiment file stem>/`, a
+/// folder that belongs to one experiment file (its `.experiment` names the file). An
+/// experiment of the same file name elsewhere gets `<stem>-<8 hex of its path's
+/// hash>/`, so two experiments never write over each other's summary.
+pub fn study_dir(out: &Path, experiment: &Path) -> Result<PathBuf, String> {
     let stem = experiment
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "study".into());
-    store.root().join("studies").join(stem)
+    let source = std::fs::canonicalize(experiment)
+        .map_err(|e| format!("{}: {e}", experiment.display()))?
+        .display()
+        .to_string();
+    let studies = out.join("studies");
+    let plain = studies.join(&stem);
+    let owner = |dir: &Path| std::fs::read_to_string(dir.join(OWNER)).ok();
+    let dir = match owner(&plain) {
+        Some(o) if o.trim_end() != source => {
+            let hash = blake3::hash(source.as_bytes()).to_hex();
+            studies.join(format!("{stem}-{}", &hash[..8]))
+        }
+        _ => plain,
+    };
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    if owner(&dir).is_none() {
+        crate::engine::atomic::write(&dir.join(OWNER), format!("{source}\n"))?;
+    }
+    Ok(dir)
 }
+
+/// The file in a study folder that names the experiment it belongs to.
+const OWNER: &str = ".experiment";
 
 /// `mesoshock study EXPERIMENT`.
 pub fn run_study(
@@ -39,20 +63,19 @@ pub fn run_study(
     artifacts: &Path,
     threads: Option<usize>,
     dry_run: bool,
+    limits: &LimitArgs,
 ) -> Result<(), Failure> {
     let exp = load_experiment(experiment).map_err(|e| bad(e.to_string()))?;
+    guard_study(&exp, artifacts, threads, limits)?;
     if dry_run {
-        // A cache folder that does not exist yet holds nothing: do not create it.
-        let store = artifacts
-            .is_dir()
-            .then(|| open_store(artifacts))
-            .transpose()?;
+        // Only read: a cache folder that does not exist yet holds nothing.
+        let store = artifacts.is_dir().then(|| Store::open_read_only(artifacts));
         for (k, r) in exp.runs.iter().enumerate() {
             let (p, keys) = pipeline_of(&r.config)?;
             let state = store
                 .as_ref()
                 .map_or_else(|| "to compute".to_string(), |s| run_state(s, &p, &keys));
-            println!(
+            out!(
                 "run {}: {} (analysis {}): {state}",
                 k + 1,
                 r.describe(),
@@ -65,6 +88,7 @@ pub fn run_study(
     let threads = pool(threads)?;
     let options = RunOptions {
         threads,
+        lease: super::lease()?,
         ..RunOptions::default()
     };
     if let Some(st) = &exp.stability {
@@ -79,23 +103,23 @@ pub fn run_study(
     let mut results = vec![];
     for (k, (r, (p, keys))) in exp.runs.iter().zip(&pipelines).enumerate() {
         let what = format!("run {}/{}: {}", k + 1, exp.runs.len(), r.describe());
-        eprintln!("{what}");
+        note!("{what}");
         let ran = run_one(p, keys, &store, &options).map_err(|f| Failure {
             message: format!("{what}: {}", f.message),
             ..f
         })?;
         results.push(match ran {
             Ran::Done(outputs) => {
-                draw(&r.config, &outputs, &store).map_err(failed)?;
+                draw(&r.config, &outputs, store.root()).map_err(failed)?;
                 RunResult::Done(outputs.files())
             }
             Ran::Failed(stage, breakdown) => {
-                eprintln!("{what}: {}", describe_breakdown(&stage, &breakdown));
+                note!("{what}: {}", describe_breakdown(&stage, &breakdown));
                 RunResult::Failed { stage, breakdown }
             }
         });
     }
-    let summary = write_study(&exp, &results, &store).map_err(failed)?;
+    let summary = write_study(&exp, &results, store.root()).map_err(failed)?;
     let failures = summary.failures();
     if failures.is_empty() {
         return Ok(());
@@ -107,6 +131,39 @@ pub fn run_study(
         exp.runs.len(),
         failures.join("\n  ")
     )))
+}
+
+/// Refuse a study with a degenerate run, a run that exceeds the machine, or runs to
+/// compute that together need more disk than there is (see [`crate::resources`]).
+fn guard_study(
+    exp: &Experiment,
+    artifacts: &Path,
+    threads: Option<usize>,
+    limits: &LimitArgs,
+) -> Result<(), Failure> {
+    let bounds = limits.limits(artifacts)?;
+    let threads = threads_or_cores(threads)?;
+    let store = Store::open_read_only(artifacts);
+    let (mut disk, mut to_compute) = (0.0, 0);
+    for (k, r) in exp.runs.iter().enumerate() {
+        let (p, keys) = pipeline_of(&r.config)?;
+        let cached = p
+            .stages
+            .iter()
+            .zip(&keys)
+            .all(|(s, k)| matches!(store.lookup(s.name(), k), Lookup::Valid(_)));
+        if cached {
+            continue;
+        }
+        let label = PathBuf::from(format!("{} run {}", exp.file.display(), k + 1));
+        let e = guarded_estimate(&r.config, &label, threads, &bounds, limits.ignore_limits)?;
+        disk += e.outputs;
+        to_compute += 1;
+    }
+    match crate::resources::check_study(to_compute, disk, &bounds) {
+        Err(r) if !limits.ignore_limits => Err(bad(format!("{}: {r}", exp.file.display()))),
+        _ => Ok(()),
+    }
 }
 
 /// Where a run of a study stands in the cache, for `study --dry-run`: "cached" (its
@@ -144,10 +201,10 @@ fn run_one(
     options: &RunOptions,
 ) -> Result<Ran, Failure> {
     if let Some((stage, _, breakdown)) = recorded_failure(store, p, keys) {
-        eprintln!("recorded failure in {stage}, not computed again");
+        note!("recorded failure in {stage}, not computed again");
         return Ok(Ran::Failed(stage, breakdown));
     }
-    match p.run(store, options, |line| eprintln!("{line}")) {
+    match p.run(store, options, |line| note!("{line}")) {
         Ok(reports) => Ok(Ran::Done(Outputs::of(&reports))),
         Err(e) => {
             let Some(b) = e.breakdown.as_deref() else {
@@ -166,25 +223,25 @@ fn run_one(
 fn write_study(
     exp: &Experiment,
     results: &[RunResult],
-    store: &Store,
+    out: &Path,
 ) -> Result<study::Summary, String> {
     let summary = study::collect(exp, results)?;
-    let dir = study_dir(store, &exp.file);
+    let dir = study_dir(out, &exp.file)?;
     summary.write(&dir, &exp.file)?;
-    println!("summary: {}", dir.join("summary.csv").display());
-    println!("summary: {}", dir.join("summary.nc").display());
+    out!("summary: {}", dir.join("summary.csv").display());
+    out!("summary: {}", dir.join("summary.nc").display());
     let Some(spec) = &exp.convergence else {
         for stem in study_figures(&summary, &dir)? {
-            println!("figure: {}.png", stem.display());
+            out!("figure: {}.png", stem.display());
         }
         return Ok(summary);
     };
     let lines = convergence::lines(exp, &summary);
     convergence::write(&lines, &spec.along, &dir)?;
-    println!("convergence: {}", dir.join("convergence.csv").display());
-    print!("{}", convergence::orders_table(&lines));
+    out!("convergence: {}", dir.join("convergence.csv").display());
+    crate::console::out_text(&convergence::orders_table(&lines));
     for stem in convergence_figures(&lines, &dir)? {
-        println!("figure: {}.png", stem.display());
+        out!("figure: {}.png", stem.display());
     }
     Ok(summary)
 }
@@ -240,9 +297,10 @@ impl Outputs {
     }
 }
 
-/// Draw one pipeline's figures into <artifacts>/figures/<analysis key>/.
-pub fn draw(c: &PipelineConfig, outputs: &Outputs, store: &Store) -> Result<(), String> {
-    let dir = store.root().join("figures").join(&outputs.analysis_key.0);
+/// Draw one pipeline's figures into <out>/figures/<analysis key>/ (`out` is the cache,
+/// or where `figures --out` says).
+pub fn draw(c: &PipelineConfig, outputs: &Outputs, out: &Path) -> Result<(), String> {
+    let dir = out.join("figures").join(&outputs.analysis_key.0);
     let src = Sources {
         config: c,
         impact: &outputs.impact,
@@ -250,28 +308,30 @@ pub fn draw(c: &PipelineConfig, outputs: &Outputs, store: &Store) -> Result<(), 
         analysis: &outputs.analysis,
     };
     for stem in pipeline_figures(&src, &dir)? {
-        println!("figure: {}.png", stem.display());
+        out!("figure: {}.png", stem.display());
     }
     Ok(())
 }
 
 /// `mesoshock figures FILE`: a pipeline's figures, or every run's and the summary of an
-/// experiment, from the cache alone.
-pub fn figures(file: &Path, artifacts: &Path) -> Result<(), Failure> {
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| bad(format!("{}: cannot read: {e}", file.display())))?;
-    let store = open_store(artifacts)?;
+/// experiment, from the cache alone (which is only read), into `out` (default: the
+/// cache itself, in the same layout).
+pub fn figures(file: &Path, artifacts: &Path, out: Option<&Path>) -> Result<(), Failure> {
+    let text = config::read(file).map_err(|e| bad(e.to_string()))?;
+    let store = Store::open_read_only(artifacts);
+    let out = out.unwrap_or(artifacts);
+    writable(out)?;
     if is_experiment(&text) {
         let exp = load_experiment(file).map_err(|e| bad(e.to_string()))?;
         if let Some(st) = &exp.stability {
-            return super::stability::redraw(&exp, st, &store);
+            return super::stability::redraw(&exp, st, &store, out);
         }
         let mut results = vec![];
         for (k, r) in exp.runs.iter().enumerate() {
             // A run that broke down is its failure record.
             let (p, keys) = pipeline_of(&r.config)?;
             if let Some((stage, _, breakdown)) = recorded_failure(&store, &p, &keys) {
-                eprintln!(
+                note!(
                     "run {}/{}: {}",
                     k + 1,
                     exp.runs.len(),
@@ -281,14 +341,29 @@ pub fn figures(file: &Path, artifacts: &Path) -> Result<(), Failure> {
                 continue;
             }
             let outputs = Outputs::cached(&r.config, &store).map_err(failed)?;
-            draw(&r.config, &outputs, &store).map_err(failed)?;
+            draw(&r.config, &outputs, out).map_err(failed)?;
             results.push(RunResult::Done(outputs.files()));
         }
-        write_study(&exp, &results, &store).map_err(failed)?;
+        write_study(&exp, &results, out).map_err(failed)?;
         Ok(())
     } else {
         let c = config::load(file).map_err(|e| bad(e.to_string()))?;
         let outputs = Outputs::cached(&c, &store).map_err(failed)?;
-        draw(&c, &outputs, &store).map_err(failed)
+        draw(&c, &outputs, out).map_err(failed)
     }
+}
+
+/// Whether figures can be written under `out`: a read-only cache is named as such,
+/// with the way out.
+fn writable(out: &Path) -> Result<(), Failure> {
+    let probe = out.join(format!(".write-probe-{}", std::process::id()));
+    std::fs::create_dir_all(out)
+        .and_then(|()| std::fs::write(&probe, b""))
+        .and_then(|()| std::fs::remove_file(&probe))
+        .map_err(|e| {
+            bad(format!(
+                "{}: cannot write the figures there ({e}): give --out DIR for them",
+                out.display()
+            ))
+        })
 }

@@ -2,7 +2,7 @@
 //! `figures` does): it finds the stage's artifact by the pipeline's keys, says so if it
 //! is not in the cache, and hands the file to [`crate::report::vtk`].
 
-use super::{Failure, cached_output, failed, load_pipeline, open_store};
+use super::{Failure, cached_output, failed, load_pipeline};
 use crate::report::vtk::{Layout, export};
 use crate::stages::scene;
 use std::path::Path;
@@ -37,7 +37,7 @@ pub fn vtk(
     stage: ParticleStage,
 ) -> Result<(), Failure> {
     let (cfg, p, keys) = load_pipeline(pipeline)?;
-    let store = open_store(artifacts)?;
+    let store = crate::engine::store::Store::open_read_only(artifacts);
     let name = stage.name();
     let (input, key) = cached_output(&store, &p, &keys, name).map_err(failed)?;
     let out = out
@@ -59,7 +59,7 @@ pub fn vtk(
     }
     .map_err(failed)?;
     for path in written {
-        println!("vtk: {}", path.display());
+        out!("vtk: {}", path.display());
     }
     Ok(())
 }

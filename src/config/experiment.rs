@@ -230,8 +230,12 @@ impl Run {
 }
 
 /// Whether YAML text is an experiment (it names a base or cases) rather than a
-/// pipeline.
+/// pipeline. Text nested too deep to parse in reasonable time is neither: loading it
+/// as a pipeline says why.
 pub fn is_experiment(text: &str) -> bool {
+    if super::too_deep(text).is_some() {
+        return false;
+    }
     serde_yaml::from_str::<Value>(text)
         .ok()
         .is_some_and(|v| v.get("base").is_some() || v.get("cases").is_some())
@@ -278,7 +282,11 @@ impl Place<'_> {
             file: self.file.to_path_buf(),
             line,
             column: None,
-            field: format!("{section}.{key}"),
+            field: if key.is_empty() {
+                section.to_string()
+            } else {
+                format!("{section}.{key}")
+            },
             message,
         }
     }
@@ -349,6 +357,10 @@ struct Parameter<'a> {
     written: &'a Written<'a>,
 }
 
+/// The most runs one experiment may make (each is a pipeline of minutes to hours; a
+/// study this large is a mistake or wants splitting).
+pub const MAX_RUNS: usize = 10_000;
+
 /// Read and expand an experiment file.
 pub fn load_experiment(path: &Path) -> Result<Experiment, ConfigError> {
     let text = super::read(path)?;
@@ -417,6 +429,16 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, ConfigError> {
             from: *from,
             case: if file.cases.is_empty() { "" } else { &name },
         };
+        if !base.extension().is_some_and(|e| e == "yaml" || e == "yml") {
+            return Err(here.error(
+                "base",
+                "",
+                format!(
+                    "{} is not a pipeline file: a base names a .yaml or .yml pipeline",
+                    case.base.display()
+                ),
+            ));
+        }
         let sections = [
             Written {
                 place: top,
@@ -621,6 +643,24 @@ fn expand(
                 format!("'{}' is swept twice", p.name),
             ));
         }
+    }
+    // How many runs, before any is made: a sweep of a billion runs is refused here,
+    // not after it has filled the memory.
+    let count = cartesian
+        .iter()
+        .map(|p| p.values.len() as f64)
+        .chain(zips.iter().map(|z| z[0].values.len() as f64))
+        .product::<f64>();
+    if count > MAX_RUNS as f64 {
+        let w = swept.first().map_or(&sections[2], |p| p.written);
+        return Err(w.place.error(
+            w.section,
+            "",
+            format!(
+                "the sweep makes {count:.0} runs; an experiment holds at most {MAX_RUNS}: \
+                 split it into several"
+            ),
+        ));
     }
     // Rows: the cartesian product, last parameter fastest, then each zipped row of
     // each zip section.

@@ -61,15 +61,133 @@ impl ConfigError {
     }
 }
 
-/// The text of a configuration file.
-fn read(path: &Path) -> Result<String, ConfigError> {
-    std::fs::read_to_string(path).map_err(|e| ConfigError::whole(path, format!("cannot read: {e}")))
+/// The most a configuration file may hold: the largest shipped one is a few kB.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
+/// The deepest nesting of brackets a configuration may have: the parser's time grows
+/// with the square of it, and no real configuration nests more than a few levels.
+pub const MAX_NESTING: usize = 64;
+
+/// The text of a configuration file: a regular file of at most [`MAX_FILE_BYTES`] of
+/// UTF-8 (a leading byte-order mark is dropped), nested at most [`MAX_NESTING`] deep.
+/// A device, a folder or a huge file is refused without reading it whole.
+pub fn read(path: &Path) -> Result<String, ConfigError> {
+    use std::io::Read;
+    let whole = |m: String| ConfigError::whole(path, m);
+    let meta = std::fs::metadata(path).map_err(|e| whole(format!("cannot read: {e}")))?;
+    if !meta.is_file() {
+        return Err(whole("cannot read: not a regular file".into()));
+    }
+    let too_big = || {
+        whole(format!(
+            "cannot read: larger than {} kB, which no configuration needs",
+            MAX_FILE_BYTES >> 10
+        ))
+    };
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(too_big());
+    }
+    let mut bytes = vec![];
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| whole(format!("cannot read: {e}")))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(too_big());
+    }
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        ConfigError {
+            line: Some(line),
+            ..whole(format!("not UTF-8 text (byte {at})"))
+        }
+    })?;
+    let text = text
+        .strip_prefix('\u{feff}')
+        .map(str::to_string)
+        .unwrap_or(text);
+    if let Some(line) = too_deep(&text) {
+        return Err(ConfigError {
+            line: Some(line),
+            ..whole(format!(
+                "nested deeper than {MAX_NESTING} levels of brackets, which no configuration needs"
+            ))
+        });
+    }
+    Ok(text)
+}
+
+/// The line where the nesting of flow brackets first exceeds [`MAX_NESTING`], if it
+/// does (quoted text and comments are skipped).
+pub(crate) fn too_deep(text: &str) -> Option<usize> {
+    let mut depth = 0usize;
+    for (k, line) in text.lines().enumerate() {
+        let mut quote: Option<char> = None;
+        let mut prev = ' ';
+        for c in line.chars() {
+            match quote {
+                Some(q) if c == q && !(q == '"' && prev == '\\') => quote = None,
+                Some(_) => {}
+                None => match c {
+                    '#' if prev.is_whitespace() => break,
+                    '\'' | '"' => quote = Some(c),
+                    '[' | '{' => {
+                        depth += 1;
+                        if depth > MAX_NESTING {
+                            return Some(k + 1);
+                        }
+                    }
+                    ']' | '}' => depth = depth.saturating_sub(1),
+                    _ => {}
+                },
+            }
+            prev = c;
+        }
+    }
+    None
+}
+
+/// A message with every quoted text in it cut to 40 characters and the whole to `max`,
+/// for errors that quote what was read (a foreign file's contents stay out of them).
+fn shortened(message: &str, max: usize) -> String {
+    let mut out = String::new();
+    let mut quoted: Option<usize> = None;
+    for c in message.chars() {
+        match quoted {
+            Some(_) if c == '"' => {
+                quoted = None;
+                out.push(c);
+            }
+            Some(n) if n >= 40 => {
+                if n == 40 {
+                    out.push_str("...");
+                }
+                quoted = Some(n + 1);
+            }
+            Some(n) => {
+                out.push(c);
+                quoted = Some(n + 1);
+            }
+            None => {
+                if c == '"' {
+                    quoted = Some(0);
+                }
+                out.push(c);
+            }
+        }
+    }
+    if out.chars().count() <= max {
+        return out;
+    }
+    let cut: String = out.chars().take(max).collect();
+    format!("{cut}...")
 }
 
 /// A serde_yaml error of file `path`, located: line, column and the field it names.
+/// What it quotes of the file is cut short: an error names the fault, not the file.
 fn yaml_error(path: &Path, e: serde_yaml::Error) -> ConfigError {
     let loc = e.location();
-    let full = e.to_string();
+    let full = shortened(&e.to_string(), 300);
     // serde_yaml writes "path: message at line L column C".
     let body = full.split(" at line ").next().unwrap_or(&full).to_string();
     let (field, message) = match body.split_once(": ") {

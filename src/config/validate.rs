@@ -22,6 +22,9 @@ pub fn rsa_limit(dims: u8) -> f64 {
 type Problem = (String, String);
 
 /// A number as a person writes it: plain in the usual range, else in e-notation.
+/// The fastest impact accepted, m/s.
+const MAX_V0: f64 = 1.0e5;
+
 fn num(v: f64) -> String {
     if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e6) {
         format!("{v:e}")
@@ -338,6 +341,17 @@ pub fn check(c: &PipelineConfig) -> Result<(), Problem> {
             format!(
                 "the impact velocity (m/s) must be a positive number, got {} (v0 = 0 is for a shock tube at rest, geometry.initial)",
                 num(i.v0)
+            ),
+        );
+    }
+    if i.v0 > MAX_V0 {
+        return fail(
+            "impact.v0",
+            format!(
+                "{} m/s is beyond {} m/s, where the shocked states lie far outside every \
+                 equation of state here (the Mie-Grueneisen presets are fitted to a few km/s)",
+                num(i.v0),
+                num(MAX_V0)
             ),
         );
     }

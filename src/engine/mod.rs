@@ -4,9 +4,12 @@
 //! never imports the physics: it hashes parameters and runs `dyn Stage`, so it is tested
 //! with toy stages.
 
+pub mod atomic;
 pub mod canon;
+pub mod gc;
 pub mod key;
 pub mod lock;
 pub mod runner;
 pub mod stage;
 pub mod store;
+pub mod work;

@@ -3,7 +3,7 @@
 //! (resuming from whatever checkpoints the stage left there) and publish.
 
 use super::key::{Key, stage_key};
-use super::lock::{self, host_name};
+use super::lock::{self, Lease, host_name};
 use super::stage::{Breakdown, Stage, StageContext, StageError};
 use super::store::{Lookup, Manifest, Store, hash_file};
 use std::collections::HashMap;
@@ -50,6 +50,8 @@ pub struct RunOptions {
     pub until: Option<String>,
     /// Threads for the stages.
     pub threads: usize,
+    /// The lease of the key locks.
+    pub lease: Lease,
 }
 
 /// An engine failure: which stage, and why.
@@ -136,8 +138,16 @@ impl Pipeline {
         // Each finished stage's output and key, for the stages that read it.
         let mut done: HashMap<String, (PathBuf, Key)> = HashMap::new();
         let mut reports = Vec::new();
+        // Every key this run reads or computes stays pinned until the run ends, so gc
+        // cannot remove an input a later stage still has to read.
+        let mut pins = Vec::new();
         for (s, key) in self.stages.iter().zip(&keys) {
             let name = s.name();
+            let folder = store.root().join(name);
+            fs::create_dir_all(&folder).map_err(|e| err(name, e.to_string()))?;
+            pins.push(
+                lock::pin(&folder, &key.0, options.lease).map_err(|e| err(name, e.to_string()))?,
+            );
             let forced = options.force.iter().any(|f| f == name);
             let report = self.obtain(
                 store,
@@ -191,11 +201,17 @@ impl Pipeline {
             }
         }
         fs::create_dir_all(store.root().join(name)).map_err(io)?;
-        let _lock = lock::acquire(&store.lock_path(name, key), |h| {
-            progress(&format!(
-                "{name}: waiting for {h}, which is computing {key}"
-            ))
-        })
+        let said = std::cell::RefCell::new(&mut *progress);
+        let lock = lock::acquire(
+            &store.lock_path(name, key),
+            options.lease,
+            |w| {
+                (said.borrow_mut())(&format!(
+                    "{name}: waiting for {w}, which is computing {key}"
+                ))
+            },
+            |why| (said.borrow_mut())(&format!("{name}: {why}")),
+        )
         .map_err(io)?;
         // Look again under the lock: another run may have published (or repaired) it.
         let mut replaced = None;
@@ -253,6 +269,15 @@ impl Pipeline {
                     fs::remove_file(&path).map_err(io)?;
                 }
             }
+        }
+        if lock.lost() {
+            return Err(err(
+                name,
+                format!(
+                    "another run took over the lock of {key} while this one computed (it \
+                     went unrenewed past its lease); this result is not published"
+                ),
+            ));
         }
         let manifest = Manifest {
             stage: name.to_string(),

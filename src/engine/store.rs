@@ -5,6 +5,11 @@
 //! or altered file is reported, set aside as <key>.corrupt-N, and recomputed.
 //! root/failures/<stage>/<key>.json records a computation of that key that broke down
 //! (a stability study's result; see [`Store::record_failure`]).
+//!
+//! The root holds a marker file, [`MARKER`], written when the store creates the cache,
+//! so that `gc` and every writer can tell a mesoshock cache from any other folder and
+//! refuse the latter: a folder that is neither empty nor a cache is never written into.
+//! Reading needs no write permission: a read-only cache answers every lookup.
 
 use super::key::Key;
 use super::stage::Breakdown;
@@ -63,6 +68,74 @@ pub struct Store {
 /// The manifest's file name in an artifact folder.
 const MANIFEST: &str = "manifest.json";
 
+/// The file at a cache's root that says it is one.
+pub const MARKER: &str = ".mesoshock-cache";
+
+/// The marker's text.
+const MARKER_TEXT: &str = "mesoshock artifact cache: stage folders of keyed artifacts; see \
+                           `mesoshock gc --help` before removing anything by hand\n";
+
+/// What a folder is, to the store.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Recognition {
+    /// It does not exist, or is empty: a cache may be made there.
+    Empty,
+    /// It holds the marker.
+    Marked,
+    /// No marker, but an artifact folder with a manifest naming its own stage and key:
+    /// a cache written before markers existed.
+    Unmarked,
+    /// Anything else: not ours.
+    Foreign,
+}
+
+/// Whether `name` is a cache key (64 lowercase hex digits).
+pub fn is_key(name: &str) -> bool {
+    name.len() == 64
+        && name
+            .bytes()
+            .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+}
+
+/// What the folder `root` is (symlinks inside are not followed).
+pub fn recognise(root: &Path) -> io::Result<Recognition> {
+    if root.join(MARKER).is_file() {
+        return Ok(Recognition::Marked);
+    }
+    let entries = match fs::read_dir(root) {
+        Ok(e) => e,
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Recognition::Empty),
+        Err(e) => return Err(e),
+    };
+    let mut empty = true;
+    for entry in entries {
+        let entry = entry?;
+        empty = false;
+        let name = entry.file_name();
+        if !entry.file_type()?.is_dir() {
+            continue;
+        }
+        let stage = name.to_string_lossy();
+        let Ok(inner) = fs::read_dir(entry.path()) else {
+            continue;
+        };
+        for artifact in inner.flatten() {
+            let key = artifact.file_name().to_string_lossy().into_owned();
+            if is_key(&key)
+                && artifact.file_type().is_ok_and(|t| t.is_dir())
+                && read_manifest(&artifact.path()).is_ok_and(|m| m.key == key && m.stage == stage)
+            {
+                return Ok(Recognition::Unmarked);
+            }
+        }
+    }
+    Ok(if empty {
+        Recognition::Empty
+    } else {
+        Recognition::Foreign
+    })
+}
+
 /// The manifest of the artifact folder `dir`, unchecked (no hash of the output); an
 /// error names the file.
 pub fn read_manifest(dir: &Path) -> Result<Manifest, String> {
@@ -91,15 +164,37 @@ pub fn hash_file(path: &Path) -> io::Result<(String, u64)> {
 }
 
 impl Store {
-    /// Open (and create) the cache at `root`; fails if it cannot be written.
+    /// Open the cache at `root` to write into it: created with its marker if the
+    /// folder is missing or empty, marked if it is a cache from before markers; a
+    /// folder that is something else, or cannot be written, is refused.
     pub fn open(root: &Path) -> io::Result<Self> {
+        let recognised = recognise(root)?;
+        if recognised == Recognition::Foreign {
+            return Err(io::Error::other(format!(
+                "not a mesoshock cache (no {MARKER} and no artifacts) and not empty: \
+                 choose an empty or new folder"
+            )));
+        }
         fs::create_dir_all(root)?;
         let probe = root.join(format!(".write-probe-{}", std::process::id()));
         fs::write(&probe, b"")?;
         fs::remove_file(&probe)?;
+        if recognised != Recognition::Marked {
+            let tmp = root.join(format!("{MARKER}.tmp-{}", std::process::id()));
+            fs::write(&tmp, MARKER_TEXT)?;
+            fs::rename(&tmp, root.join(MARKER))?;
+        }
         Ok(Self {
             root: root.to_path_buf(),
         })
+    }
+
+    /// The cache at `root` for reading only: nothing is created or written, so it works
+    /// on a read-only cache, and a missing folder is an empty cache.
+    pub fn open_read_only(root: &Path) -> Self {
+        Self {
+            root: root.to_path_buf(),
+        }
     }
 
     /// The cache root.

@@ -22,6 +22,8 @@ use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use crate::engine::atomic;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -80,17 +82,18 @@ fn write_both(stem: &Path, figure: &impl Figure) -> Result<(), String> {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", png.display()))?;
     }
     let size = figure.size();
-    {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        figure
-            .draw(&root)
-            .map_err(|e| format!("{}: {e}", png.display()))?;
-    }
+    // Each file whole or not at all; present() reports what dropping would swallow.
+    atomic::replace_with(&png, |tmp| {
+        let root = BitMapBackend::new(tmp, size).into_drawing_area();
+        figure.draw(&root)?;
+        root.present().map_err(|e| e.to_string())
+    })?;
     let svg = with_ext(stem, "svg");
-    let root = SVGBackend::new(&svg, size).into_drawing_area();
-    figure
-        .draw(&root)
-        .map_err(|e| format!("{}: {e}", svg.display()))
+    atomic::replace_with(&svg, |tmp| {
+        let root = SVGBackend::new(tmp, size).into_drawing_area();
+        figure.draw(&root)?;
+        root.present().map_err(|e| e.to_string())
+    })
 }
 
 /// Fills the background, writes the title and returns the area below it.

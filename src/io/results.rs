@@ -30,18 +30,7 @@ pub fn write_results(
     numbers: &[(String, f64)],
     columns: &[Column],
 ) -> Result<(), String> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let written = write_file(&tmp, dims, text, numbers, columns)
-        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display())));
-    written.map_err(|message| {
-        let _ = std::fs::remove_file(&tmp);
-        // Errors name the file asked for, not the temporary one.
-        message.replace(&tmp.display().to_string(), &path.display().to_string())
-    })
+    crate::engine::atomic::replace_with(path, |tmp| write_file(tmp, dims, text, numbers, columns))
 }
 
 /// [`write_results`] into `path` itself.

@@ -229,7 +229,7 @@ pub fn vtu_bytes(set: &ParticleSet) -> Result<Vec<u8>, String> {
 /// Write `set` to `path` (replacing it) as a `.vtu` file.
 pub fn write_vtu(path: &Path, set: &ParticleSet) -> Result<(), String> {
     let bytes = vtu_bytes(set).map_err(|e| format!("{}: {e}", path.display()))?;
-    std::fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))
+    crate::engine::atomic::write(path, bytes)
 }
 
 /// The text of a `.pvd` collection: each (time in s, file name relative to the `.pvd`)
@@ -253,7 +253,7 @@ pub fn pvd_text(entries: &[(f64, &str)]) -> String {
 
 /// Write a `.pvd` collection of `entries` (see [`pvd_text`]) to `path`.
 pub fn write_pvd(path: &Path, entries: &[(f64, &str)]) -> Result<(), String> {
-    std::fs::write(path, pvd_text(entries)).map_err(|e| format!("{}: {e}", path.display()))
+    crate::engine::atomic::write(path, pvd_text(entries))
 }
 
 #[cfg(test)]

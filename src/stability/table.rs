@@ -132,8 +132,7 @@ pub fn write(
 ) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let csv_path = dir.join("stability.csv");
-    std::fs::write(&csv_path, csv(entries, limits))
-        .map_err(|e| format!("{}: {e}", csv_path.display()))?;
+    crate::engine::atomic::write(&csv_path, csv(entries, limits))?;
     let names = |get: &dyn Fn(&Entry) -> &str| {
         let mut out: Vec<String> = vec![];
         for e in entries {

@@ -990,13 +990,16 @@ pub(super) fn paper_note(c: &PipelineConfig, fluid_pressure: f64) -> Vec<(&'stat
 /// Print the findings: each measured value beside its analytic one, and each
 /// threshold's length over the snapshots (`spreads`, from [`zone_spreads`]).
 pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
-    eprintln!("analysis: {}", f.summary);
-    eprintln!(
+    note!("analysis: {}", f.summary);
+    note!(
         "  {:<56} {:>12} {:>12} {:>9}",
-        "quantity", "simulated", "exact", "diff"
+        "quantity",
+        "simulated",
+        "exact",
+        "diff"
     );
     for c in &f.comparisons {
-        eprintln!(
+        note!(
             "  {:<56} {:>12.4} {:>12.4} {:>+8.2}%",
             c.label,
             c.simulated * c.scale,
@@ -1005,7 +1008,7 @@ pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
         );
     }
     if let (Some(e), Some(k)) = (&f.errors, f.reference) {
-        eprintln!(
+        note!(
             "  L1 error against the exact solution at t = {}: density {:.4e} kg/m3, velocity {:.4e} m/s, pressure {:.4e} Pa",
             f.units.time(f.snapshots[k].t),
             e.density,
@@ -1038,7 +1041,7 @@ pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
         if s.reflected {
             line += " [after reflection]";
         }
-        eprintln!("{line}");
+        note!("{line}");
     }
     if !spreads.is_empty() {
         let spreads: Vec<String> = thresholds
@@ -1046,7 +1049,7 @@ pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
             .zip(spreads)
             .map(|(t, z)| format!("L({t}) = {:.2} +- {:.2} D over {}", z.mean, z.sd, z.count))
             .collect();
-        eprintln!(
+        note!(
             "  mean and sd over the clean snapshots that see the whole zone: {}",
             spreads.join(", ")
         );

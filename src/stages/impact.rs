@@ -24,7 +24,7 @@ use crate::config::{
     SchemeKind,
 };
 use crate::engine::stage::{Breakdown, Stage, StageContext, StageError};
-use crate::engine::store::hash_file;
+use crate::engine::work::{self, Verdict};
 use crate::io::nc::read_column;
 use crate::io::netcdf::{Table, read_state, write_snapshots, write_state_with};
 use crate::io::schema;
@@ -99,17 +99,15 @@ impl Recorder<'_> {
 
     fn checkpoint<const D: usize>(&self, state: &State<D>) -> Result<(), String> {
         let (nc, b3) = checkpoint_paths(self.work, state.step);
-        let tmp = nc.with_extension("nc.tmp");
-        write_state_with(
-            &tmp,
-            state,
-            &self.names,
-            &[("stage", "impact checkpoint")],
-            &self.tables(),
-        )?;
-        fs::rename(&tmp, &nc).map_err(|e| e.to_string())?;
-        let (hash, _) = hash_file(&nc).map_err(|e| e.to_string())?;
-        fs::write(&b3, hash).map_err(|e| e.to_string())?;
+        work::write_checked(&nc, |tmp| {
+            write_state_with(
+                tmp,
+                state,
+                &self.names,
+                &[("stage", "impact checkpoint")],
+                &self.tables(),
+            )
+        })?;
         // The new checkpoint is complete: older ones may go.
         for entry in fs::read_dir(self.work).map_err(|e| e.to_string())? {
             let p = entry.map_err(|e| e.to_string())?.path();
@@ -242,10 +240,8 @@ fn newest_checkpoint<const D: usize>(work: &Path) -> Option<(State<D>, Vec<f64>,
         .collect();
     steps.sort_unstable_by(|a, b| b.cmp(a));
     steps.into_iter().find_map(|step| {
-        let (nc, b3) = checkpoint_paths(work, step);
-        let want = fs::read_to_string(&b3).ok()?;
-        let (have, _) = hash_file(&nc).ok()?;
-        if have != want.trim() {
+        let (nc, _) = checkpoint_paths(work, step);
+        if work::verify(&nc) != Verdict::Whole {
             return None;
         }
         let state = read_state::<D>(&nc).ok()?;
@@ -301,9 +297,10 @@ impl ImpactStage {
         let work = ctx.work_dir;
         let (mut state, history, series) = match newest_checkpoint::<D>(work) {
             Some((s, h, series)) => {
-                eprintln!(
+                note!(
                     "impact: resuming from the checkpoint at step {} (t = {:e} s)",
-                    s.step, s.t
+                    s.step,
+                    s.t
                 );
                 (s, h, series)
             }
@@ -340,6 +337,33 @@ impl ImpactStage {
         targets.push(p.t_end);
         targets.sort_by(f64::total_cmp);
         targets.dedup();
+        let snapshot = |k: usize| work.join(format!("snap-{k:04}.nc"));
+        // The snapshots an interrupted run finished: a damaged one is set aside; if the
+        // checkpoint is already past it, the run starts again from the relaxed state.
+        let mut redo_from_start = false;
+        for (k, &target) in targets.iter().enumerate() {
+            let verdict = work::verify(&snapshot(k));
+            if let Verdict::Damaged(why) = &verdict {
+                let aside = work::set_aside(&snapshot(k))?;
+                note!(
+                    "impact: snapshot {k} is damaged ({why}): set aside as {}",
+                    aside.display()
+                );
+            }
+            redo_from_start |= verdict != Verdict::Whole && state.t > target;
+        }
+        if redo_from_start {
+            note!(
+                "impact: a snapshot before the checkpoint must be computed again: from the start"
+            );
+            for entry in fs::read_dir(work).map_err(|e| e.to_string())?.flatten() {
+                let name = entry.file_name().to_string_lossy().into_owned();
+                if name.starts_with("ckpt-") || name.starts_with("snap-") {
+                    let _ = fs::remove_file(entry.path());
+                }
+            }
+            return self.run_dim::<D>(ctx);
+        }
         let mut recorder = Recorder {
             work,
             names,
@@ -354,8 +378,8 @@ impl ImpactStage {
             crossed: None,
         };
         for (k, &target) in targets.iter().enumerate() {
-            let snap = work.join(format!("snap-{k:04}.nc"));
-            if snap.exists() && state.t >= target {
+            let snap = snapshot(k);
+            if state.t >= target && work::verify(&snap) == Verdict::Whole {
                 continue;
             }
             let reached = solver.advance_to(&mut state, target, &mut recorder);
@@ -366,9 +390,7 @@ impl ImpactStage {
             if let Some(e) = recorder.error.take() {
                 return Err(format!("checkpoint: {e}").into());
             }
-            let tmp = snap.with_extension("nc.tmp");
-            write_state_with(&tmp, &state, &names, &[], &[])?;
-            fs::rename(&tmp, &snap).map_err(|e| e.to_string())?;
+            work::write_checked(&snap, |tmp| write_state_with(tmp, &state, &names, &[], &[]))?;
         }
         recorder.progress.finish();
         // Only one snapshot at a time in memory from here on.
@@ -377,7 +399,7 @@ impl ImpactStage {
         Ok(write_snapshots(
             &ctx.output_path(self),
             targets.len(),
-            |k| read_state::<D>(&work.join(format!("snap-{k:04}.nc"))),
+            |k| read_state::<D>(&snapshot(k)),
             &names,
             &as_pairs(&attrs),
             &recorder.tables(),

@@ -39,7 +39,7 @@ impl Progress {
                 bar.set_message(msg());
             }
             None if done >= self.next_line => {
-                eprintln!("{}: {}", self.label, msg());
+                note!("{}: {}", self.label, msg());
                 while self.next_line <= done {
                     self.next_line += 0.1;
                 }

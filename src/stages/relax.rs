@@ -137,7 +137,7 @@ impl RelaxStage {
         } else {
             "damped to the tolerance"
         };
-        eprintln!("relax: {note} ({steps} steps, residual {residual:e} J/kg)");
+        note!("relax: {note} ({steps} steps, residual {residual:e} J/kg)");
         let attrs = output_attributes(
             self.name(),
             ctx.key,

@@ -1,0 +1,96 @@
+//! Printing that a closed pipe cannot stop: `mesoshock status | head` or a study piped
+//! into `head` must not panic (Rust's `println!` does, on EPIPE) nor end the work. Once
+//! a stream is found closed, what would go to it is dropped quietly and the program
+//! carries on: a study still runs every run and writes its summary.
+//!
+//! [`out!`](crate::out) is `println!` to stdout, [`note!`](crate::note) is `eprintln!`
+//! to stderr.
+
+use std::fmt;
+use std::io::{self, Write};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+static STDERR_CLOSED: AtomicBool = AtomicBool::new(false);
+
+fn line(stream: &mut dyn Write, closed: &AtomicBool, args: fmt::Arguments) {
+    if closed.load(Ordering::Relaxed) {
+        return;
+    }
+    let written = stream
+        .write_fmt(args)
+        .and_then(|()| stream.write_all(b"\n"))
+        .and_then(|()| stream.flush());
+    if written.is_err() {
+        // EPIPE or any other failure of the terminal or log: stop trying, keep working.
+        closed.store(true, Ordering::Relaxed);
+    }
+}
+
+/// One line to stdout (see [`out!`](crate::out)).
+pub fn out(args: fmt::Arguments) {
+    line(&mut io::stdout().lock(), &STDOUT_CLOSED, args);
+}
+
+/// Text as it is (a table that ends its own lines) to stdout.
+pub fn out_text(text: &str) {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return;
+    }
+    let mut s = io::stdout().lock();
+    if s.write_all(text.as_bytes())
+        .and_then(|()| s.flush())
+        .is_err()
+    {
+        STDOUT_CLOSED.store(true, Ordering::Relaxed);
+    }
+}
+
+/// One line to stderr (see [`note!`](crate::note)).
+pub fn note(args: fmt::Arguments) {
+    line(&mut io::stderr().lock(), &STDERR_CLOSED, args);
+}
+
+/// `println!` that a closed stdout cannot stop.
+#[macro_export]
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::console::out(format_args!($($arg)*))
+    };
+}
+
+/// `eprintln!` that a closed stderr cannot stop.
+#[macro_export]
+macro_rules! note {
+    ($($arg:tt)*) => {
+        $crate::console::note(format_args!($($arg)*))
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Closed;
+    impl Write for Closed {
+        fn write(&mut self, _: &[u8]) -> io::Result<usize> {
+            Err(io::ErrorKind::BrokenPipe.into())
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_closed_stream_is_dropped_quietly_after_the_first_failure() {
+        let closed = AtomicBool::new(false);
+        line(&mut Closed, &closed, format_args!("one"));
+        assert!(closed.load(Ordering::Relaxed));
+        let mut sink = Vec::new();
+        line(&mut sink, &closed, format_args!("two"));
+        assert!(sink.is_empty());
+        let open = AtomicBool::new(false);
+        line(&mut sink, &open, format_args!("three {}", 3));
+        assert_eq!(sink, b"three 3\n");
+    }
+}

@@ -1,0 +1,28 @@
+# expect: where the shocked states lie far outside every equation of state
+# The default pipeline: a small 3D suspension scene (gold spheres in water), sized for a
+# few minutes on 2 cores. Units are SI. Parsed and checked by src/config; the stages that
+# run it are not built yet (README, "Status").
+geometry:
+  dims: 3
+  diameter: 1.0e-6            # D
+  particles_per_diameter: 6
+  fluid_length: 4.0e-6        # L_f: pure water in front of the suspension
+  suspension_length: 8.0e-6   # L_fM
+  cross_section: 2.0e-6       # L_y = L_z, periodic
+  phi: 0.3
+  seed: 1
+  fluid: water
+  metal: gold
+relax:
+  p0: 0.0
+impact:
+  v0: 1.0e308
+  t_end: 4.0e-9
+  snapshots: [1.0e-9, 2.0e-9, 3.0e-9, 4.0e-9]
+  cfl: 0.3
+  scheme:
+    order: first
+average:
+  bin_width: 0.25             # in D
+analysis:
+  thresholds: [0.1, 0.05, 0.02]
