@@ -10,6 +10,7 @@
 # the last and KILL_SAMPLES (default 12) calls spread evenly between them, a run into a
 # fresh cache is killed by strace on entering its Nth call of that syscall (so that
 # call never happens: `-e inject=SYSCALL:signal=KILL:when=N`). Then, on that cache:
+#   - no file in view may be empty (figures, summaries: written whole or not at all),
 #   - `mesoshock run` must exit 0 within RERUN_TIMEOUT seconds (default 60; longer is
 #     a hang, e.g. on a lock the killed run left behind),
 #   - every published <stage>/<key>/output.nc must equal the reference byte for byte,
@@ -136,6 +137,13 @@ check_case() {
   *) echo "FAIL the killed run exits $krc, not by the kill$(last_line "$TMP/killed.log")" &&
     return 1 ;;
   esac
+  # What the kill left in view must be whole: no empty file outside the unfinished
+  # folders and the hidden temporaries (a figure or summary written in place would be).
+  bad=$(find "$CACHE" -type f -size 0 ! -name '.*' ! -path '*.partial/*' -printf ' %P')
+  if [ -n "$bad" ]; then
+    echo "FAIL $killed; empty files left:$bad"
+    return 1
+  fi
   timeout -k 5 "$TIMEOUT" "$BIN" run "$PIPE" --artifacts "$CACHE" \
     >"$TMP/rerun.out" 2>"$TMP/rerun.err" || rrc=$?
   if [ $rrc -eq 124 ] || [ $rrc -eq 137 ]; then

@@ -223,3 +223,61 @@ pub fn parse(text: &str, path: &Path) -> Result<PipelineConfig, ConfigError> {
     })?;
     Ok(config)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pipeline_text() -> String {
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("pipeline.yaml"))
+            .unwrap()
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_dropped() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bom.yaml");
+        std::fs::write(&path, format!("\u{feff}{}", pipeline_text())).unwrap();
+        let plain = parse(&pipeline_text(), &path).unwrap();
+        assert_eq!(load(&path).unwrap(), plain);
+    }
+
+    #[test]
+    fn devices_folders_and_huge_files_are_refused_unread() {
+        let e = read(Path::new("/dev/zero")).unwrap_err();
+        assert!(e.message.contains("not a regular file"), "{e}");
+        let dir = tempfile::tempdir().unwrap();
+        assert!(
+            read(dir.path())
+                .unwrap_err()
+                .message
+                .contains("not a regular file")
+        );
+        let big = dir.path().join("big.yaml");
+        std::fs::write(&big, vec![b'#'; 2 << 20]).unwrap();
+        assert!(read(&big).unwrap_err().message.contains("larger than"));
+        let binary = dir.path().join("binary.yaml");
+        std::fs::write(&binary, b"geometry:\n  \xff\xfe\n").unwrap();
+        let e = read(&binary).unwrap_err();
+        assert!(e.message.contains("not UTF-8") && e.line == Some(2), "{e}");
+    }
+
+    #[test]
+    fn nesting_is_counted_outside_quotes_and_comments() {
+        assert_eq!(too_deep(&"[".repeat(64)), None);
+        assert_eq!(too_deep(&format!("a: 1\nb: {}", "[".repeat(65))), Some(2));
+        assert_eq!(too_deep(&format!("a: '{}'\n", "[".repeat(100))), None);
+        assert_eq!(too_deep(&format!("a: 1 # {}\n", "{".repeat(100))), None);
+    }
+
+    #[test]
+    fn errors_quote_at_most_forty_characters_of_what_they_read() {
+        let secret = "root:x:0:0:root:/root:/bin/bash daemon:x:1:1:daemon:/usr/sbin";
+        let e = shortened(
+            &format!("invalid type: string \"{secret}\", expected a map"),
+            300,
+        );
+        assert!(e.contains("root:x:0:0") && !e.contains("/usr/sbin"), "{e}");
+        assert!(e.ends_with("expected a map"), "{e}");
+    }
+}

@@ -89,6 +89,13 @@ pub enum Recognition {
     Foreign,
 }
 
+/// What [`Store::open`] writes at the root before the marker exists (the write probe,
+/// the marker's temporary file): left by a kill, it must not make a new cache look
+/// like someone else's folder.
+fn is_own_leftover(name: &str) -> bool {
+    name.starts_with(".write-probe-") || name.starts_with(&format!("{MARKER}.tmp-"))
+}
+
 /// Whether `name` is a cache key (64 lowercase hex digits).
 pub fn is_key(name: &str) -> bool {
     name.len() == 64
@@ -110,8 +117,11 @@ pub fn recognise(root: &Path) -> io::Result<Recognition> {
     let mut empty = true;
     for entry in entries {
         let entry = entry?;
-        empty = false;
         let name = entry.file_name();
+        if is_own_leftover(&name.to_string_lossy()) {
+            continue;
+        }
+        empty = false;
         if !entry.file_type()?.is_dir() {
             continue;
         }
@@ -385,4 +395,55 @@ struct FailureRecord {
     key: String,
     #[serde(flatten)]
     breakdown: Breakdown,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn folders_are_recognised_for_what_they_are() {
+        let dir = tempfile::tempdir().unwrap();
+        let root = dir.path().join("cache");
+        assert_eq!(recognise(&root).unwrap(), Recognition::Empty);
+        // What a kill inside open() leaves is still an empty folder.
+        fs::create_dir_all(&root).unwrap();
+        fs::write(root.join(".write-probe-123"), b"").unwrap();
+        fs::write(root.join(format!("{MARKER}.tmp-123")), b"").unwrap();
+        assert_eq!(recognise(&root).unwrap(), Recognition::Empty);
+        Store::open(&root).unwrap();
+        assert_eq!(recognise(&root).unwrap(), Recognition::Marked);
+        // Someone else's folder is refused, and nothing is written into it.
+        let other = dir.path().join("photos");
+        fs::create_dir_all(other.join("2026")).unwrap();
+        assert_eq!(recognise(&other).unwrap(), Recognition::Foreign);
+        assert!(Store::open(&other).is_err());
+        assert!(!other.join(MARKER).exists());
+        // A cache from before markers is adopted.
+        let old = dir.path().join("old");
+        let key = "c".repeat(64);
+        fs::create_dir_all(old.join("impact").join(&key)).unwrap();
+        let m = Manifest {
+            stage: "impact".into(),
+            key: key.clone(),
+            version: 1,
+            params: "{}".into(),
+            inputs: vec![],
+            program_version: "0".into(),
+            output: "output.nc".into(),
+            output_blake3: String::new(),
+            output_bytes: 0,
+            started: 0.0,
+            finished: 0.0,
+            host: "h".into(),
+        };
+        fs::write(
+            old.join("impact").join(&key).join(MANIFEST),
+            serde_json::to_string(&m).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(recognise(&old).unwrap(), Recognition::Unmarked);
+        Store::open(&old).unwrap();
+        assert_eq!(recognise(&old).unwrap(), Recognition::Marked);
+    }
 }
