@@ -20,6 +20,7 @@ pub mod column;
 pub mod geometry;
 pub mod impact;
 pub mod inclusions;
+pub mod integrity;
 pub mod layers;
 pub mod profile_error;
 pub mod progress;
