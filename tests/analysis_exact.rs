@@ -105,3 +105,37 @@ fn a_wave_that_outruns_the_hugoniot_flags_results_from_when_it_meets_the_right_w
         }
     }
 }
+
+/// The inclusions' integrity in 1D, where layers cannot interpenetrate. Before the
+/// shock reaches the suspension (L_f / (c + s v0) = 3.25 ns) every layer lies
+/// undisturbed ahead of the front, and a layer of n lattice nodes (n = 20 +- 1 at 20
+/// per D) has a metal share of its neighbours of (n - 1) / n: its two end particles see
+/// one metal and one water neighbour within 1.5 spacings. (Later, the wave's leading
+/// edge compresses the layers just ahead of the front, and a compressed end sees more
+/// water.) At every snapshot no particle is isolated and every layer is one fragment,
+/// behind the front as ahead of it.
+#[test]
+fn inclusion_integrity_in_1d_is_that_of_whole_layers() {
+    let (_dir, analysis) = run_scene(SCENE);
+    let t = read_column(&analysis, "snapshot_time").unwrap();
+    let read = |name: &str| read_column(&analysis, name).unwrap();
+    let share_ahead = read("metal_neighbour_share_ahead");
+    let mut behind_seen = false;
+    for k in 0..t.len() {
+        assert!(
+            t[k] > 3.2e-9 || (19.0 / 20.0 - 1e-12..=20.0 / 21.0 + 1e-12).contains(&share_ahead[k]),
+            "t = {:e}: {}",
+            t[k],
+            share_ahead[k]
+        );
+        assert_eq!(read("isolated_metal_share_ahead")[k], 0.0);
+        assert_eq!(read("fragments_per_inclusion_ahead")[k], 1.0);
+        let fragments_behind = read("fragments_per_inclusion_behind")[k];
+        if !fragments_behind.is_nan() {
+            behind_seen = true;
+            assert_eq!(fragments_behind, 1.0, "t = {:e}", t[k]);
+            assert_eq!(read("isolated_metal_share_behind")[k], 0.0);
+        }
+    }
+    assert!(behind_seen, "no snapshot has layers behind the front");
+}

@@ -239,3 +239,45 @@ pub const ASPECT_RATIO_AHEAD: VarSpec<'static> = VarSpec {
     units: "1",
     long_name: "mean aspect ratio of the inclusions ahead of the front",
 };
+
+/// Analysis: metal share of metal particles' neighbours behind the front.
+pub const METAL_SHARE_BEHIND: VarSpec<'static> = VarSpec {
+    name: "metal_neighbour_share_behind",
+    units: "1",
+    long_name: "mean metal share of the neighbours within 1.5 lattice spacings of the metal particles behind the front",
+};
+
+/// Analysis: metal share of metal particles' neighbours ahead of the front.
+pub const METAL_SHARE_AHEAD: VarSpec<'static> = VarSpec {
+    name: "metal_neighbour_share_ahead",
+    units: "1",
+    long_name: "mean metal share of the neighbours within 1.5 lattice spacings of the metal particles ahead of the front",
+};
+
+/// Analysis: share of metal particles with at most two metal neighbours, behind.
+pub const ISOLATED_METAL_BEHIND: VarSpec<'static> = VarSpec {
+    name: "isolated_metal_share_behind",
+    units: "1",
+    long_name: "share of the metal particles behind the front with at most two metal neighbours (in 1D: none)",
+};
+
+/// Analysis: share of metal particles with at most two metal neighbours, ahead.
+pub const ISOLATED_METAL_AHEAD: VarSpec<'static> = VarSpec {
+    name: "isolated_metal_share_ahead",
+    units: "1",
+    long_name: "share of the metal particles ahead of the front with at most two metal neighbours (in 1D: none)",
+};
+
+/// Analysis: fragments an inclusion behind the front has become.
+pub const FRAGMENTS_BEHIND: VarSpec<'static> = VarSpec {
+    name: "fragments_per_inclusion_behind",
+    units: "1",
+    long_name: "mean number of connected groups of its particles an inclusion behind the front forms",
+};
+
+/// Analysis: fragments an inclusion ahead of the front has become.
+pub const FRAGMENTS_AHEAD: VarSpec<'static> = VarSpec {
+    name: "fragments_per_inclusion_ahead",
+    units: "1",
+    long_name: "mean number of connected groups of its particles an inclusion ahead of the front forms",
+};

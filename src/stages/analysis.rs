@@ -19,6 +19,7 @@
 
 use super::geometry::lattice_shape;
 use super::inclusions::{CentreIndex, Membership, shape};
+use super::integrity::{self, Integrity};
 use super::layers::Layers;
 use super::profile_error::{ProfileErrors, l1_errors};
 use super::scene::{self, SceneKind};
@@ -64,6 +65,9 @@ pub struct SnapshotResult {
     pub shape_behind: f64,
     /// Mean aspect ratio of the inclusions ahead of the front (NaN if none).
     pub shape_ahead: f64,
+    /// How whole the inclusions are behind and ahead of the front (more than D / 2
+    /// from it), from the metal particles there.
+    pub integrity: [Integrity; 2],
 }
 
 impl SnapshotResult {
@@ -78,6 +82,7 @@ impl SnapshotResult {
             reflected,
             shape_behind: f64::NAN,
             shape_ahead: f64::NAN,
+            integrity: [Integrity::none(), Integrity::none()],
         }
     }
 
@@ -153,6 +158,30 @@ fn mean_shapes<const D: usize>(
     }
     let mean = |(s, n): (f64, usize)| if n > 0 { s / n as f64 } else { f64::NAN };
     (mean(behind), mean(ahead))
+}
+
+/// The inclusions' integrity behind and ahead of the front (more than D / 2 from it),
+/// with neighbours within 1.5 lattice spacings. A particle is isolated with at most two
+/// metal neighbours (a filament one particle thick, in 2D and 3D), in 1D with none (a
+/// layer one particle thick).
+fn integrity_around<const D: usize>(
+    state: &State<D>,
+    owner: &[u32],
+    front: f64,
+    d: f64,
+    spacing: f64,
+    domain: &crate::sph::domain::Domain<D>,
+) -> Result<[Integrity; 2], String> {
+    let x = &state.particles.x;
+    let side = |keep: &dyn Fn(f64) -> bool| -> Result<Integrity, String> {
+        let region: Vec<bool> = x.iter().map(|p| keep(p[0])).collect();
+        let few = if D == 1 { 0 } else { 2 };
+        integrity::measure(x, owner, &region, 1.5 * spacing, few, domain)
+    };
+    Ok([
+        side(&|x| x < front - 0.5 * d)?,
+        side(&|x| x > front + 0.5 * d)?,
+    ])
 }
 
 /// A measured value and its analytic counterpart.
@@ -416,6 +445,9 @@ impl AnalysisStage {
             initial,
             &CentreIndex::new(centres, d, c.geometry.cross_section),
         );
+        let owner = integrity::owners(&membership.members, initial.particles.x.len());
+        let spacing = d / c.geometry.particles_per_diameter as f64;
+        let domain = scene::domain::<D>(c, -v0);
         let shapes0: Vec<_> = (0..centres.len())
             .map(|k| membership.moments(initial, k).map(|m| m.1))
             .collect();
@@ -472,8 +504,8 @@ impl AnalysisStage {
                     }
                 })
                 .collect();
-            let (shape_behind, shape_ahead) =
-                mean_shapes(&membership, &shapes0, &snapshot(k)?, front, d);
+            let state = snapshot(k)?;
+            let (shape_behind, shape_ahead) = mean_shapes(&membership, &shapes0, &state, front, d);
             let mut result = SnapshotResult {
                 t,
                 front,
@@ -482,6 +514,7 @@ impl AnalysisStage {
                 reflected: false,
                 shape_behind,
                 shape_ahead,
+                integrity: integrity_around(&state, &owner, front, d, spacing, &domain)?,
             };
             // Every result of a snapshot is measured between the contact and the front:
             // the zone behind the front, and behind it the plateau (in a slab, the metal
@@ -885,6 +918,20 @@ impl AnalysisStage {
         let flag = per(&|s| s.reflected as u8 as f64);
         let behind = per(&|s| s.shape_behind);
         let ahead = per(&|s| s.shape_ahead);
+        let measure = |side: usize, get: fn(&Integrity) -> f64| {
+            f.snapshots
+                .iter()
+                .map(|s| get(&s.integrity[side]))
+                .collect::<Vec<f64>>()
+        };
+        let integrity = [
+            (schema::METAL_SHARE_BEHIND, measure(0, |i| i.metal_share)),
+            (schema::METAL_SHARE_AHEAD, measure(1, |i| i.metal_share)),
+            (schema::ISOLATED_METAL_BEHIND, measure(0, |i| i.isolated)),
+            (schema::ISOLATED_METAL_AHEAD, measure(1, |i| i.isolated)),
+            (schema::FRAGMENTS_BEHIND, measure(0, |i| i.fragments)),
+            (schema::FRAGMENTS_AHEAD, measure(1, |i| i.fragments)),
+        ];
         let lengths: Vec<f64> = f.snapshots.iter().flat_map(|s| s.lengths.clone()).collect();
         let at_least: Vec<f64> = f
             .snapshots
@@ -966,7 +1013,14 @@ impl AnalysisStage {
                     dims: &one,
                     data: &ahead,
                 },
-            ],
+            ]
+            .into_iter()
+            .chain(integrity.iter().map(|(spec, data)| Column {
+                spec: *spec,
+                dims: &one,
+                data,
+            }))
+            .collect::<Vec<_>>(),
         )
     }
 }
@@ -1031,11 +1085,20 @@ pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
                     format!("L({t}) {relation} {l:.2} D")
                 })
                 .collect();
+            let [b, a] = &s.integrity;
             line += &format!(
-                ", {}, aspect behind {:.3} ahead {:.3}",
+                ", {}, aspect behind {:.3} ahead {:.3}, metal share of metal neighbours \
+                 behind {:.2} ahead {:.2}, isolated {:.2} / {:.2}, fragments an inclusion \
+                 {:.2} / {:.2}",
                 lengths.join(", "),
                 s.shape_behind,
-                s.shape_ahead
+                s.shape_ahead,
+                b.metal_share,
+                a.metal_share,
+                b.isolated,
+                a.isolated,
+                b.fragments,
+                a.fragments
             );
         }
         if s.reflected {
@@ -1081,7 +1144,9 @@ impl Stage for AnalysisStage {
         //    mean and sd over the clean snapshots that see the whole zone; a snapshot
         //    whose front has not yet passed contact + margin measures no length (NaN,
         //    it was 0).
-        7
+        // 8: the inclusions' integrity behind and ahead of the front at every
+        //    snapshot (metal share of metal neighbours, isolated metal, fragments).
+        8
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");

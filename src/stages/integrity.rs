@@ -10,9 +10,8 @@
 //! - the number of fragments each inclusion has become: connected groups of its
 //!   particles, two of them joined when they are closer than the radius.
 //!
-//! Each metal particle belongs to the inclusion whose centre its initial position lies
-//! in ([`owners`]); particles keep their index through a run, so that holds at every
-//! snapshot.
+//! Each metal particle belongs to the inclusion it was placed in ([`owners`]);
+//! particles keep their index through a run, so that holds at every snapshot.
 
 use crate::sph::Vector;
 use crate::sph::domain::Domain;
@@ -37,48 +36,29 @@ pub struct Integrity {
     pub fragments: f64,
 }
 
-/// The inclusion of each particle: for metal (`material[i] == metal`), the index of the
-/// centre nearest its position `x[i]` (minimum image over the domain's periodic axes),
-/// else [`NO_INCLUSION`].
-pub fn owners<const D: usize>(
-    x: &[Vector<D>],
-    material: &[u8],
-    metal: u8,
-    centres: &[Vector<D>],
-    domain: &Domain<D>,
-) -> Vec<u32> {
-    let periods: Vec<Option<f64>> = domain
-        .axes
-        .iter()
-        .map(|a| match a {
-            crate::sph::domain::Axis::Periodic { length, .. } => Some(*length),
-            _ => None,
-        })
-        .collect();
-    let distance2 = |a: &Vector<D>, b: &Vector<D>| {
-        (0..D)
-            .map(|k| {
-                let mut d = b[k] - a[k];
-                if let Some(l) = periods[k] {
-                    d -= l * (d / l).round();
-                }
-                d * d
-            })
-            .sum::<f64>()
-    };
-    x.iter()
-        .zip(material)
-        .map(|(p, &m)| {
-            if m != metal {
-                return NO_INCLUSION;
-            }
-            centres
-                .iter()
-                .enumerate()
-                .min_by(|a, b| distance2(p, a.1).total_cmp(&distance2(p, b.1)))
-                .map_or(NO_INCLUSION, |(k, _)| k as u32)
-        })
-        .collect()
+/// The inclusion of each of `n` particles, from the members of each inclusion
+/// ([`super::inclusions::Membership`]); [`NO_INCLUSION`] for the fluid.
+pub fn owners(members: &[Vec<usize>], n: usize) -> Vec<u32> {
+    let mut owner = vec![NO_INCLUSION; n];
+    for (k, m) in members.iter().enumerate() {
+        for &i in m {
+            owner[i] = k as u32;
+        }
+    }
+    owner
+}
+
+impl Integrity {
+    /// Nothing measured: no metal particle in the region.
+    pub fn none() -> Self {
+        Self {
+            metal: 0,
+            metal_share: f64::NAN,
+            isolated: f64::NAN,
+            inclusions: 0,
+            fragments: f64::NAN,
+        }
+    }
 }
 
 /// Union-find root of `i`, with path halving.
@@ -131,6 +111,9 @@ pub fn measure<const D: usize>(
         });
     }
     let counted: Vec<usize> = (0..n).filter(|&i| is_metal(i) && in_region[i]).collect();
+    if counted.is_empty() {
+        return Ok(Integrity::none());
+    }
     let share: f64 = counted
         .iter()
         .map(|&i| {
@@ -253,29 +236,6 @@ mod tests {
         let left: Vec<bool> = x.iter().map(|p| p[0] < 4.0).collect();
         let r = measure(&x, &owner, &left, 1.5, 2, &d).unwrap();
         assert_eq!((r.metal, r.inclusions, r.fragments), (54, 2, 1.0));
-    }
-
-    #[test]
-    fn particles_belong_to_the_nearest_centre_across_the_period() {
-        let (x, d) = lattice(10);
-        let material: Vec<u8> = x
-            .iter()
-            .map(|p| u8::from(p[0] <= 1.0 || p[0] >= 8.0))
-            .collect();
-        let centres = [
-            Vector::<3>::new(0.0, 5.0, 5.0),
-            Vector::<3>::new(5.0, 5.0, 5.0),
-        ];
-        let o = owners(&x, &material, 1, &centres, &d);
-        // x = 9 is 1 from the first centre through the period, 4 from the second.
-        for (p, &k) in x.iter().zip(&o) {
-            let want = if p[0] <= 1.0 || p[0] >= 8.0 {
-                0
-            } else {
-                NO_INCLUSION
-            };
-            assert_eq!(k, want, "{p:?}");
-        }
     }
 
     /// On jittered points with random owners, the cell-list counts equal a brute-force
