@@ -39,3 +39,12 @@ fn every_shipped_pipeline_and_experiment_plans() {
         assert_eq!(code, 0, "{command} {file} --dry-run:\n{out}\n{err}");
     }
 }
+
+/// The repository's own cache folder (artifacts/, with its README) is marked as a
+/// cache, so the README's first `mesoshock run` may write into it and `gc` work there.
+#[test]
+fn the_shipped_cache_folder_is_a_marked_cache() {
+    use mesoshock::engine::store::{Recognition, recognise};
+    let artifacts = Path::new(env!("CARGO_MANIFEST_DIR")).join("artifacts");
+    assert_eq!(recognise(&artifacts).unwrap(), Recognition::Marked);
+}
