@@ -40,11 +40,11 @@ fn every_shipped_pipeline_and_experiment_plans() {
     }
 }
 
-/// The repository's own cache folder (artifacts/, with its README) is marked as a
-/// cache, so the README's first `mesoshock run` may write into it and `gc` work there.
+/// The repository's own cache folder (artifacts/, holding only its README and
+/// .gitignore) may become a cache, so the README's first `mesoshock run` writes into it.
 #[test]
-fn the_shipped_cache_folder_is_a_marked_cache() {
+fn the_shipped_cache_folder_may_become_a_cache() {
     use mesoshock::engine::store::{Recognition, recognise};
     let artifacts = Path::new(env!("CARGO_MANIFEST_DIR")).join("artifacts");
-    assert_eq!(recognise(&artifacts).unwrap(), Recognition::Marked);
+    assert_ne!(recognise(&artifacts).unwrap(), Recognition::Foreign);
 }

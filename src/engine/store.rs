@@ -78,7 +78,8 @@ const MARKER_TEXT: &str = "mesoshock artifact cache: stage folders of keyed arti
 /// What a folder is, to the store.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Recognition {
-    /// It does not exist, or is empty: a cache may be made there.
+    /// It does not exist, or holds no folder (only files: a README, what a kill in
+    /// [`Store::open`] left): a cache may be made there.
     Empty,
     /// It holds the marker.
     Marked,
@@ -87,13 +88,6 @@ pub enum Recognition {
     Unmarked,
     /// Anything else: not ours.
     Foreign,
-}
-
-/// What [`Store::open`] writes at the root before the marker exists (the write probe,
-/// the marker's temporary file): left by a kill, it must not make a new cache look
-/// like someone else's folder.
-fn is_own_leftover(name: &str) -> bool {
-    name.starts_with(".write-probe-") || name.starts_with(&format!("{MARKER}.tmp-"))
 }
 
 /// Whether `name` is a cache key (64 lowercase hex digits).
@@ -114,17 +108,14 @@ pub fn recognise(root: &Path) -> io::Result<Recognition> {
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Recognition::Empty),
         Err(e) => return Err(e),
     };
-    let mut empty = true;
+    let mut folders = false;
     for entry in entries {
         let entry = entry?;
         let name = entry.file_name();
-        if is_own_leftover(&name.to_string_lossy()) {
-            continue;
-        }
-        empty = false;
         if !entry.file_type()?.is_dir() {
             continue;
         }
+        folders = true;
         let stage = name.to_string_lossy();
         let Ok(inner) = fs::read_dir(entry.path()) else {
             continue;
@@ -139,7 +130,7 @@ pub fn recognise(root: &Path) -> io::Result<Recognition> {
             }
         }
     }
-    Ok(if empty {
+    Ok(if !folders {
         Recognition::Empty
     } else {
         Recognition::Foreign
@@ -181,7 +172,7 @@ impl Store {
         let recognised = recognise(root)?;
         if recognised == Recognition::Foreign {
             return Err(io::Error::other(format!(
-                "not a mesoshock cache (no {MARKER} and no artifacts) and not empty: \
+                "not a mesoshock cache (no {MARKER} and no artifacts) but holds folders: \
                  choose an empty or new folder"
             )));
         }
@@ -190,9 +181,7 @@ impl Store {
         fs::write(&probe, b"")?;
         fs::remove_file(&probe)?;
         if recognised != Recognition::Marked {
-            let tmp = root.join(format!("{MARKER}.tmp-{}", std::process::id()));
-            fs::write(&tmp, MARKER_TEXT)?;
-            fs::rename(&tmp, root.join(MARKER))?;
+            super::atomic::write(&root.join(MARKER), MARKER_TEXT).map_err(io::Error::other)?;
         }
         Ok(Self {
             root: root.to_path_buf(),

@@ -30,12 +30,7 @@ pub fn write_checked(
     path: &Path,
     write: impl FnOnce(&Path) -> Result<(), String>,
 ) -> Result<(), String> {
-    let tmp = super::atomic::temporary_beside(path);
-    let made = write(&tmp).and_then(|()| fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    if let Err(e) = made {
-        let _ = fs::remove_file(&tmp);
-        return Err(format!("{}: {e}", path.display()));
-    }
+    super::atomic::replace_with(path, write)?;
     let (hash, _) = hash_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
     super::atomic::write(&checksum_path(path), hash)
 }
