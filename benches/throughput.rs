@@ -90,6 +90,7 @@ fn scene(n: usize, per_d: usize) -> Scene {
         fluid: "water".into(),
         metal: "gold".into(),
         initial: None,
+        window: None,
     };
     let (water, gold) = (Material::water(), Material::gold());
     let centres = place_inclusions::<3>(&g, g.seed).expect("phi 0.3 is reachable");

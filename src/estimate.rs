@@ -61,7 +61,15 @@ pub struct Estimate {
     pub seconds: f64,
     /// Threads the time is for.
     pub threads: usize,
+    /// For a window scene, what the full box would cost for the same physical time:
+    /// its particles and steps.
+    pub full_box: Option<(f64, f64)>,
 }
+
+/// The compression of shocked material the window estimate allows for (the water's
+/// wall and reshock states are 1.48 and 1.73 times compressed; the paper's suspension
+/// at 2000 m/s about 1.5).
+const WINDOW_COMPRESSION: f64 = 1.6;
 
 /// The estimate for `c` on `threads` threads.
 pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> {
@@ -96,7 +104,24 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
     };
     let dt = |phase: usize| i.cfl * spacing / (SIGNAL_OVER_SHOCK_SPEED[phase] * shock_speed);
     let suspension = if g.phi > 0.0 { 1 } else { 0 };
-    let steps = contact / dt(0) + (i.t_end - contact) / dt(suspension);
+    let full_steps = contact / dt(0) + (i.t_end - contact) / dt(suspension);
+    let per_layer = ny.powi(i32::from(g.dims) - 1);
+    // A window starts at the contact; it holds at most the material within `behind`
+    // (and a diameter more, the slack before a cut) of the front, compressed, and
+    // `ahead` of it, or its start; every layer of the suspension may have entered it
+    // by the end (the output's particle axis).
+    let (steps, held, everyone) = match &g.window {
+        None => (full_steps, particles, particles),
+        Some(w) => {
+            let peak = ((w.behind + g.diameter) * WINDOW_COMPRESSION + w.ahead) / spacing;
+            let start = ((w.fluid / spacing).round() + (w.ahead / spacing).ceil()).max(1.0);
+            (
+                (i.t_end - contact) / dt(suspension),
+                peak.max(start).min(nx) * per_layer,
+                ((w.fluid / spacing).round() + (g.suspension_length / spacing).round()) * per_layer,
+            )
+        }
+    };
     let order = match i.scheme.order {
         OrderName::First => 0,
         OrderName::Second => 1,
@@ -106,9 +131,10 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
         0 | 1 => THROUGHPUT[order][0],
         t => THROUGHPUT[order][1] * t as f64 / 2.0,
     } / i.smoothing.powi(g.dims as i32);
-    let n = particles;
-    // Each snapshot: position, velocity (D each), density, energy; mass and material once.
-    let per_snapshot = n * (2 * g.dims as usize + 2) as f64 * 8.0;
+    let n = held;
+    // Each snapshot: position, velocity (D each), density, energy; mass and material
+    // once; a window's snapshots hold a slot for every particle that was ever in it.
+    let per_snapshot = everyone * (2 * g.dims as usize + 2) as f64 * 8.0;
     let records = i.series_count as f64 + 1.0;
     // As Bins::of counts them, in floating point.
     let length = g.fluid_length + g.suspension_length;
@@ -118,11 +144,11 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
     // The history (one row of HISTORY_COLS a step) and the time series stay in memory.
     let history = steps * 64.0;
     let series = records * (1.0 + PROFILE_VARS.len() as f64 * series_bins) * 8.0;
-    let output = per_snapshot * snapshots + n * 9.0 + history + series;
+    let output = per_snapshot * snapshots + everyone * 9.0 + history + series;
     // The average stage holds every snapshot's profiles.
     let profiles = snapshots * PROFILE_VARS.len() as f64 * bins(c.average.bin_width) * 8.0;
     Ok(Estimate {
-        particles,
+        particles: held,
         shape: (nx, ny),
         spacing,
         dims: g.dims,
@@ -134,6 +160,7 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
         steps,
         seconds: steps * n / rate,
         threads: threads.max(1),
+        full_box: g.window.map(|_| (particles, full_steps)),
     })
 }
 
@@ -176,11 +203,18 @@ impl fmt::Display for Estimate {
             2 => format!("{nx} x {ny}"),
             _ => format!("{nx} x {ny} x {ny}"),
         };
-        writeln!(
-            f,
-            "particles: {} ({lattice} lattice)",
-            count(self.particles)
-        )?;
+        match self.full_box {
+            None => writeln!(
+                f,
+                "particles: {} ({lattice} lattice)",
+                count(self.particles)
+            )?,
+            Some(_) => writeln!(
+                f,
+                "particles: about {} held at most by the window (of a {lattice} virtual lattice)",
+                count(self.particles)
+            )?,
+        }
         writeln!(
             f,
             "memory: about {} for the solver; the impact's output about {} (twice that on disk until it is published)",
@@ -195,7 +229,19 @@ impl fmt::Display for Estimate {
             duration(self.seconds),
             self.threads,
             if self.threads == 1 { "" } else { "s" }
-        )
+        )?;
+        if let Some((particles, steps)) = self.full_box {
+            write!(
+                f,
+                "\nthe full box for the same time: {} particles, about {:.2e} steps, {:.2e} particle-steps ({:.0} times the window's): about {}",
+                count(particles),
+                steps,
+                steps * particles,
+                steps * particles / (self.steps * self.particles),
+                duration(self.seconds * steps * particles / (self.steps * self.particles))
+            )?;
+        }
+        Ok(())
     }
 }
 

@@ -154,6 +154,33 @@ pub struct GeometryParams {
     /// serialised form then, so the keys of files without it are what they were.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial: Option<InitialStates>,
+    /// Simulate only a window that follows the transmitted shock (absent: the whole
+    /// box). The box the other fields describe is then virtual: its inclusions are
+    /// placed over the whole suspension as for the full box, and its times and
+    /// positions are the full box's, but only the window holds particles. Left out of
+    /// the serialised form when absent, so the keys of files without it are unchanged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window: Option<WindowParams>,
+}
+
+/// The window that follows the transmitted shock through the suspension. It starts at
+/// the moment the wall shock reaches the suspension, with the last `fluid` metres of
+/// the water column already in its wall-shock state (at rest, compressed along x) and
+/// `ahead` metres of unshocked suspension. Behind, a piston that moves with the mean
+/// velocity of the material next to it lets waves out; it advances as the material
+/// more than `behind` metres behind the front is removed. Ahead, undisturbed
+/// suspension enters, layer by layer of the virtual lattice, so that `ahead` metres of
+/// it always lie in front of the shock.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindowParams {
+    /// Length of the water column at the start, m (uncompressed: lattice layers of the
+    /// column next to the suspension).
+    pub fluid: f64,
+    /// Unshocked suspension kept ahead of the shock front, m.
+    pub ahead: f64,
+    /// Material kept behind the shock front, m; what lies farther behind leaves.
+    pub behind: f64,
 }
 
 impl GeometryParams {
@@ -168,6 +195,11 @@ impl GeometryParams {
     /// phi = 0 is fluid alone, phi = 1 a slab.
     pub fn has_inclusions(&self) -> bool {
         self.phi > 0.0 && !self.is_slab()
+    }
+
+    /// Whether only a window of the box is simulated.
+    pub fn is_window(&self) -> bool {
+        self.window.is_some()
     }
 }
 

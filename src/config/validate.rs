@@ -171,6 +171,93 @@ fn shock_tube(c: &PipelineConfig, fluid: &Material) -> Result<(), Problem> {
     Ok(())
 }
 
+/// geometry.window: lengths that hold at least a few lattice layers, a water column
+/// within the virtual one, and the things a window starts from: the lattice at rest at
+/// P0 = 0 (the undisturbed suspension that enters is the lattice itself) and the moment
+/// the wall shock reaches the suspension (its first instant), so snapshot times count
+/// from it.
+fn window(c: &PipelineConfig) -> Result<(), Problem> {
+    let g = &c.geometry;
+    let Some(w) = &g.window else {
+        return Ok(());
+    };
+    let spacing = g.diameter / g.particles_per_diameter as f64;
+    for (name, v, what) in [
+        ("fluid", w.fluid, "the water column at the start (m)"),
+        (
+            "ahead",
+            w.ahead,
+            "the unshocked suspension kept ahead of the front (m)",
+        ),
+        ("behind", w.behind, "the material kept behind the front (m)"),
+    ] {
+        let field = format!("geometry.window.{name}");
+        positive(&field, v, what)?;
+        if v < 2.0 * spacing * (1.0 - 1e-9) {
+            return fail(
+                &field,
+                format!(
+                    "{} m is under two lattice spacings ({} m): the window's edges need a few layers",
+                    num(v),
+                    num(2.0 * spacing)
+                ),
+            );
+        }
+    }
+    if w.fluid > g.fluid_length * (1.0 + 1e-9) {
+        return fail(
+            "geometry.window.fluid",
+            format!(
+                "{} m of water is more than the virtual column (geometry.fluid_length = {} m)",
+                num(w.fluid),
+                num(g.fluid_length)
+            ),
+        );
+    }
+    if w.ahead > g.suspension_length {
+        return fail(
+            "geometry.window.ahead",
+            format!(
+                "{} m is more than the whole suspension (geometry.suspension_length = {} m)",
+                num(w.ahead),
+                num(g.suspension_length)
+            ),
+        );
+    }
+    if w.behind < g.diameter {
+        return fail(
+            "geometry.window.behind",
+            format!(
+                "{} m is less than one inclusion diameter ({} m): the relaxation zone would leave through the piston",
+                num(w.behind),
+                num(g.diameter)
+            ),
+        );
+    }
+    if g.initial.is_some() {
+        return fail(
+            "geometry.window",
+            "a shock tube (geometry.initial) has no transmitted shock to follow",
+        );
+    }
+    if c.relax.p0 != 0.0 {
+        return fail(
+            "relax.p0",
+            format!(
+                "a window lets the undisturbed lattice in as it stands at P0 = 0; p0 must be 0, got {}",
+                num(c.relax.p0)
+            ),
+        );
+    }
+    if !c.impact.snapshots_from_contact {
+        return fail(
+            "impact.snapshots_from_contact",
+            "a window starts when the wall shock reaches the suspension: its snapshot times count from then (set it true)",
+        );
+    }
+    Ok(())
+}
+
 /// impact.scheme: the viscosity coefficients finite and >= 0, and each option only with
 /// the scheme it belongs to (contact SPH has no artificial viscosity; the Monaghan
 /// baseline has no reconstruction, limiter or shock switch), so a file never carries a
@@ -323,6 +410,7 @@ pub fn check(c: &PipelineConfig) -> Result<(), Problem> {
     if let Some(fluid) = resolve(&g.fluid, &c.materials) {
         shock_tube(c, &fluid)?;
     }
+    window(c)?;
     let r = &c.relax;
     if !r.p0.is_finite() {
         return fail("relax.p0", "pressure must be finite");

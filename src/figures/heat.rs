@@ -116,10 +116,55 @@ impl Figure for MapFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let area = titled(root, self.title)?;
         let parts = area.split_evenly((self.maps.len(), 1));
+        let columns = finite_columns(self.maps);
         for (map, part) in self.maps.iter().zip(&parts) {
-            self.draw_map(part, map)?;
+            self.draw_map(part, &crop(map, columns.clone()))?;
         }
         root.present().map_err(text)
+    }
+}
+
+/// The columns (x cells) where any of `maps` holds a finite value (all, when none
+/// does): a window scene's maps are NaN outside the window, whose virtual box may be a
+/// hundred times longer.
+fn finite_columns(maps: &[Map]) -> std::ops::Range<usize> {
+    let nx = maps.iter().map(|m| m.x.len()).min().unwrap_or(0);
+    let finite = |ix: usize| {
+        maps.iter().any(|m| {
+            (0..m.y.len()).any(|iy| {
+                m.values
+                    .get(iy * m.x.len() + ix)
+                    .is_some_and(|v| v.is_finite())
+            })
+        })
+    };
+    match (
+        (0..nx).find(|&i| finite(i)),
+        (0..nx).rev().find(|&i| finite(i)),
+    ) {
+        (Some(lo), Some(hi)) => lo..hi + 1,
+        _ => 0..nx,
+    }
+}
+
+/// `map` with only the x cells `columns`.
+fn crop(map: &Map, columns: std::ops::Range<usize>) -> Map {
+    let nx = map.x.len();
+    if columns == (0..nx) {
+        return map.clone();
+    }
+    Map {
+        title: map.title.clone(),
+        x: map.x[columns.clone()].to_vec(),
+        y: map.y.clone(),
+        values: (0..map.y.len())
+            .flat_map(|iy| {
+                map.values[iy * nx + columns.start..iy * nx + columns.end]
+                    .iter()
+                    .copied()
+            })
+            .collect(),
+        colour_label: map.colour_label.clone(),
     }
 }
 

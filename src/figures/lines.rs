@@ -130,10 +130,16 @@ impl Figure for LineFigure<'_> {
         let area = titled(root, self.title)?;
         let parts = area.split_evenly((self.panels.len(), 1));
         let log_x = self.options.log_x;
-        let all_x = self
-            .panels
-            .iter()
-            .flat_map(|p| p.series.iter().flat_map(|s| s.x.iter().copied()));
+        // Over the points that are drawn: a window scene's profiles are NaN outside
+        // the window, and its virtual box may be a hundred times longer.
+        let all_x = self.panels.iter().flat_map(|p| {
+            p.series.iter().flat_map(|s| {
+                s.x.iter()
+                    .zip(&s.y)
+                    .filter(|(_, y)| y.is_finite())
+                    .map(|(&x, _)| x)
+            })
+        });
         // Markers at the ends would sit on the frame: pad the axis then.
         let x = axis_range(all_x, log_x, self.options.markers && !log_x);
         for (i, (panel, part)) in self.panels.iter().zip(&parts).enumerate() {

@@ -82,6 +82,21 @@ pub const SERIES: VarSpec<'static> = VarSpec {
     long_name: "per record: t (s), then each section-averaged profile field (as in the average stage) over every bin of width impact.series_bin_width",
 };
 
+/// A window scene's record of its edges and books, one row per step (the columns of
+/// `stages::window::WINDOW_COLS`).
+pub const WINDOW: VarSpec<'static> = VarSpec {
+    name: "window",
+    units: "mixed (see long_name)",
+    long_name: "per step: t (s), piston position (m), piston velocity (m s-1), right wall position (m), particles held, next lattice layer to enter, next particle identity, then mass (kg), x momentum (kg m s-1) and total energy (J) entered, and the same left (cumulative, per m^(3-D))",
+};
+
+/// The identity (order of entry) of each particle a window holds.
+pub const WINDOW_IDENTITY: VarSpec<'static> = VarSpec {
+    name: "window_identity",
+    units: "1",
+    long_name: "identity of each particle in the window: its index on the particle axis of the impact output",
+};
+
 /// Times of the time-series records.
 pub const SERIES_TIME: VarSpec<'static> = VarSpec {
     name: "series_time",

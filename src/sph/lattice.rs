@@ -65,9 +65,24 @@ impl<const D: usize> Lattice<D> {
         materials: &Materials,
         init: impl Fn(&Vector<D>) -> Initial<D>,
     ) -> Result<Particles<D>, String> {
+        self.fill_layers(0..self.counts[0], materials, init)
+    }
+
+    /// Particles at the nodes of the x-layers `layers` only (layer k holds the nodes
+    /// whose x index is k), each at the position [`Self::fill`] gives it: a window of
+    /// the lattice, or a layer that enters one, sits exactly where the whole lattice
+    /// has its node.
+    pub fn fill_layers(
+        &self,
+        layers: std::ops::Range<usize>,
+        materials: &Materials,
+        init: impl Fn(&Vector<D>) -> Initial<D>,
+    ) -> Result<Particles<D>, String> {
         let vol = self.spacing.powi(D as i32);
+        let per_layer: usize = self.counts[1..].iter().product();
+        let end = layers.end.min(self.counts[0]);
         let mut parts = Particles::default();
-        for i in 0..self.len() {
+        for i in layers.start * per_layer..end.max(layers.start) * per_layer {
             let x = self.node(i);
             let s = init(&x);
             let material = materials.0.get(s.material as usize).ok_or_else(|| {

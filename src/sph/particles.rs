@@ -43,6 +43,13 @@ impl<const D: usize> Particles<D> {
         self.material.push(material);
     }
 
+    /// Whether particle i is there: a window scene's output has a slot for every
+    /// particle that was ever in the window, with a NaN position while it is not.
+    #[inline]
+    pub fn is_present(&self, i: usize) -> bool {
+        self.x[i][0].is_finite()
+    }
+
     /// Specific internal energy of particle i, J/kg. E - |v|^2/2 carries the rounding
     /// of every step's E and v updates, a random walk of about sqrt(steps) units of
     /// |v|^2/2; a negative result within 1024 units (a million steps) is cold matter

@@ -25,10 +25,10 @@ use super::profile_error::{ProfileErrors, l1_errors};
 use super::scene::{self, SceneKind};
 use super::slab::SlabExact;
 use super::waves::Waves;
-use super::{as_pairs, column, output_attributes, tube};
+use super::{as_pairs, column, output_attributes, tube, window};
 use crate::config::{AnalysisParams, PipelineConfig};
 use crate::engine::stage::{Stage, StageContext};
-use crate::io::nc::{read_column, read_number};
+use crate::io::nc::{dimension_lengths, read_column, read_number};
 use crate::io::netcdf::{read_snapshot, read_state};
 use crate::io::profiles::{ProfileSet, read_profiles, read_series};
 use crate::io::results::{Column, write_results};
@@ -172,11 +172,15 @@ fn integrity_around<const D: usize>(
     spacing: f64,
     domain: &crate::sph::domain::Domain<D>,
 ) -> Result<[Integrity; 2], String> {
-    let x = &state.particles.x;
+    // Only the particles there (a window's output has slots for those not in it).
+    let p = &state.particles;
+    let present: Vec<usize> = (0..p.len()).filter(|&i| p.is_present(i)).collect();
+    let x: Vec<Vector<D>> = present.iter().map(|&i| p.x[i]).collect();
+    let owner: Vec<u32> = present.iter().map(|&i| owner[i]).collect();
     let side = |keep: &dyn Fn(f64) -> bool| -> Result<Integrity, String> {
         let region: Vec<bool> = x.iter().map(|p| keep(p[0])).collect();
         let few = if D == 1 { 0 } else { 2 };
-        integrity::measure(x, owner, &region, 1.5 * spacing, few, domain)
+        integrity::measure(&x, &owner, &region, 1.5 * spacing, few, domain)
     };
     Ok([
         side(&|x| x < front - 0.5 * d)?,
@@ -653,7 +657,7 @@ impl AnalysisStage {
         // per cent (paper.yaml: 1.62 or 1.56 times compressed, from the particles'
         // mean or their centre of mass, against 1.49 exact).
         let density_from_spacing = match zone_behind {
-            Some((k, lo, hi)) if slab => {
+            Some((k, lo, hi)) if slab && !c.geometry.is_window() => {
                 let (spacing, _, ny) = lattice_shape(&c.geometry);
                 let area = (ny as f64 * spacing).powi(D as i32 - 1);
                 let along_x = |s: &State<D>| s.particles.x.iter().map(|p| p[0]).collect();
@@ -836,13 +840,25 @@ impl AnalysisStage {
         };
         let set = read_profiles(average)?;
         let dense = read_series(average)?;
-        let initial: State<D> = read_state(geometry)?;
+        let c = &self.config;
+        // A window's particle axis holds every particle that was ever in it: the
+        // lattice layers from its first to the last that entered.
+        let initial: State<D> = if c.geometry.is_window() {
+            let [n] = dimension_lengths(impact, ["particle"])?;
+            let materials = scene::materials(c)?;
+            State::new(window::everyone(
+                &c.geometry,
+                [&materials.0[0], &materials.0[1]],
+                n,
+            )?)
+        } else {
+            read_state(geometry)?
+        };
         let centres: Vec<Vector<D>> = read_column(geometry, schema::INCLUSION_CENTRES.name)?
             .chunks_exact(D)
             .map(Vector::<D>::from_column_slice)
             .collect();
         let phi = read_number(geometry, "phi_realised")?;
-        let c = &self.config;
         let snapshot = |k| read_snapshot::<D>(impact, k);
         let f = match SceneKind::of(c) {
             SceneKind::Suspension | SceneKind::Slab => {

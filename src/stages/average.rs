@@ -102,7 +102,7 @@ pub fn section_average<const D: usize>(
 ) -> Result<Vec<Vec<f64>>, String> {
     let p = &state.particles;
     let mut sums = vec![[Sums::default(); 2]; bins.count];
-    for i in 0..p.len() {
+    for i in (0..p.len()).filter(|&i| p.is_present(i)) {
         let id = p.material[i];
         let e = p.internal_energy(i);
         let pressure = materials

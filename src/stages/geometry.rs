@@ -19,7 +19,7 @@ use crate::io::schema;
 use crate::physics::material::Material;
 use crate::sph::Vector;
 use crate::sph::lattice::{Initial, Lattice};
-use crate::sph::particles::{Materials, State};
+use crate::sph::particles::{Materials, Particles, State};
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 
@@ -113,25 +113,54 @@ pub fn lattice_shape(g: &GeometryParams) -> (f64, usize, usize) {
     (spacing, nx, ny)
 }
 
-/// The lattice state (fluid id 0, metal id 1) and the realised volume fraction of metal
-/// in the suspension.
-pub fn build_scene<const D: usize>(
-    g: &GeometryParams,
-    fluid: &Material,
-    metal: &Material,
-    centres: &[Vector<D>],
-) -> Result<(State<D>, f64), String> {
+/// The whole lattice of a geometry (the virtual box, for a window).
+pub fn lattice_of<const D: usize>(g: &GeometryParams) -> Lattice<D> {
     let (spacing, nx, ny) = lattice_shape(g);
     let mut counts = [ny; D];
     counts[0] = nx;
     let mut lo = Vector::<D>::zeros();
     lo[0] = -g.fluid_length;
-    let lattice = Lattice {
+    Lattice {
         spacing,
         lo,
         counts,
-    };
-    let index = CentreIndex::new(centres, g.diameter, g.cross_section);
+    }
+}
+
+/// The first x-layer of the suspension (the nodes with x > 0).
+pub fn first_suspension_layer(g: &GeometryParams) -> usize {
+    let (spacing, nx, _) = lattice_shape(g);
+    (0..nx)
+        .find(|&k| -g.fluid_length + (k as f64 + 0.5) * spacing > 0.0)
+        .unwrap_or(nx)
+}
+
+/// The x-layers that hold particles at the start: the whole lattice, or for a window
+/// the water column it keeps and the unshocked suspension ahead of the contact.
+pub fn initial_layers(g: &GeometryParams) -> std::ops::Range<usize> {
+    let (spacing, nx, _) = lattice_shape(g);
+    match &g.window {
+        None => 0..nx,
+        Some(w) => {
+            let first = first_suspension_layer(g);
+            let fluid = ((w.fluid / spacing).round() as usize).clamp(1, first);
+            let ahead = ((w.ahead / spacing).ceil() as usize).max(1);
+            first - fluid..(first + ahead).min(nx)
+        }
+    }
+}
+
+/// The particles of lattice layers `layers` at the start (fluid id 0, metal id 1):
+/// metal where a node lies inside an inclusion of `index` (or anywhere in a slab),
+/// each region's fluid state elsewhere. The window takes the layers that enter it from
+/// here, so they are the nodes of the whole box.
+pub fn fill_layers<const D: usize>(
+    g: &GeometryParams,
+    fluid: &Material,
+    metal: &Material,
+    index: &CentreIndex<'_, D>,
+    layers: std::ops::Range<usize>,
+) -> Result<Particles<D>, String> {
     let slab = g.is_slab();
     let in_suspension = |x: &Vector<D>| x[0] > 0.0 && x[0] < g.suspension_length;
     let inside = |x: &Vector<D>| in_suspension(x) && (slab || index.containing(x).is_some());
@@ -153,7 +182,7 @@ pub fn build_scene<const D: usize>(
         }
     };
     let materials = Materials(vec![fluid.clone(), metal.clone()]);
-    let parts = lattice.fill(&materials, |x| {
+    lattice_of::<D>(g).fill_layers(layers, &materials, |x| {
         let (material, (rho, p)) = if inside(x) {
             (1, metal_state)
         } else if in_suspension(x) {
@@ -167,18 +196,55 @@ pub fn build_scene<const D: usize>(
             p,
             v: Vector::zeros(),
         }
-    })?;
+    })
+}
+
+/// The share of the suspension's lattice nodes that are metal (the lattice staircase
+/// of phi), over every node of the (possibly virtual) suspension.
+fn realised_phi<const D: usize>(g: &GeometryParams, index: &CentreIndex<'_, D>) -> f64 {
+    let lattice = lattice_of::<D>(g);
+    let per_layer: usize = lattice.counts[1..].iter().product();
     let (mut in_susp, mut metal_nodes) = (0usize, 0usize);
-    for (x, &m) in parts.x.iter().zip(&parts.material) {
+    for i in first_suspension_layer(g) * per_layer..lattice.len() {
+        let x = lattice.node(i);
         if x[0] > 0.0 && x[0] < g.suspension_length {
             in_susp += 1;
-            metal_nodes += m as usize;
+            metal_nodes += (g.is_slab() || index.containing(&x).is_some()) as usize;
         }
     }
-    let realised = if in_susp > 0 {
+    if in_susp > 0 {
         metal_nodes as f64 / in_susp as f64
     } else {
         0.0
+    }
+}
+
+/// The lattice state (fluid id 0, metal id 1) and the realised volume fraction of metal
+/// in the suspension. A window's state holds its initial layers only; the volume
+/// fraction is that of the whole virtual suspension.
+pub fn build_scene<const D: usize>(
+    g: &GeometryParams,
+    fluid: &Material,
+    metal: &Material,
+    centres: &[Vector<D>],
+) -> Result<(State<D>, f64), String> {
+    let index = CentreIndex::new(centres, g.diameter, g.cross_section);
+    let parts = fill_layers(g, fluid, metal, &index, initial_layers(g))?;
+    let realised = if g.is_window() {
+        realised_phi(g, &index)
+    } else {
+        let (mut in_susp, mut metal_nodes) = (0usize, 0usize);
+        for (x, &m) in parts.x.iter().zip(&parts.material) {
+            if x[0] > 0.0 && x[0] < g.suspension_length {
+                in_susp += 1;
+                metal_nodes += m as usize;
+            }
+        }
+        if in_susp > 0 {
+            metal_nodes as f64 / in_susp as f64
+        } else {
+            0.0
+        }
     };
     Ok((State::new(parts), realised))
 }
@@ -262,6 +328,7 @@ mod tests {
             fluid: "water".into(),
             metal: "gold".into(),
             initial: None,
+            window: None,
         }
     }
 

@@ -18,6 +18,7 @@
 use super::average::Bins;
 use super::progress::Progress;
 use super::series::SeriesRecorder;
+use super::window::{self, WINDOW_COLS, Window, over_everyone};
 use super::{as_pairs, output_attributes, scene};
 use crate::config::{
     EnergySplitName, ImpactParams, LimiterName, MonaghanFormName, OrderName, PipelineConfig,
@@ -37,7 +38,7 @@ use crate::sph::scheme::{
     ContactConfig, ContactSph, EnergySplit, Limiter, MonaghanConfig, MonaghanForm, MonaghanSph,
     Order, Scheme,
 };
-use crate::sph::solver::{Integrator, Observer, Solver, StepReport};
+use crate::sph::solver::{Integrator, Observer, Outcome, Solver, StepReport};
 use crate::sph::timestep::TimeStepRule;
 use std::fs;
 use std::ops::ControlFlow;
@@ -55,7 +56,7 @@ pub struct ImpactStage {
 }
 
 /// Records the history, writes checkpoints and shows progress.
-struct Recorder<'a> {
+struct Recorder<'a, const D: usize> {
     work: &'a Path,
     names: [&'a str; 2],
     interval: f64,
@@ -69,6 +70,8 @@ struct Recorder<'a> {
     /// order has let two particles pass through each other.
     order: Vec<usize>,
     crossed: Option<Breakdown>,
+    /// The window's edges and books, for a window scene.
+    window: Option<Window<D>>,
 }
 
 fn checkpoint_paths(work: &Path, step: u64) -> (PathBuf, PathBuf) {
@@ -78,10 +81,11 @@ fn checkpoint_paths(work: &Path, step: u64) -> (PathBuf, PathBuf) {
     )
 }
 
-impl Recorder<'_> {
-    /// The history and the time series, as written to checkpoints and the output.
-    fn tables(&self) -> [Table<'_>; 2] {
-        [
+impl<const D: usize> Recorder<'_, D> {
+    /// The history and the time series (and a window's rows), as written to
+    /// checkpoints and the output.
+    fn tables(&self) -> Vec<Table<'_>> {
+        let mut tables = vec![
             Table {
                 spec: schema::HISTORY,
                 row_dim: "step",
@@ -94,10 +98,28 @@ impl Recorder<'_> {
                 col_dim: ("series_value", self.series.row_len()),
                 data: &self.series.rows,
             },
-        ]
+        ];
+        if let Some(w) = &self.window {
+            tables.push(Table {
+                spec: schema::WINDOW,
+                row_dim: "window_record",
+                col_dim: ("window_field", WINDOW_COLS),
+                data: &w.rows,
+            });
+        }
+        tables
     }
 
-    fn checkpoint<const D: usize>(&self, state: &State<D>) -> Result<(), String> {
+    /// The tables of a checkpoint: [`Self::tables`] and the window's identities.
+    fn checkpoint_tables(&self) -> Vec<Table<'_>> {
+        let mut tables = self.tables();
+        if let Some(w) = &self.window {
+            tables.push(identities(&w.ids));
+        }
+        tables
+    }
+
+    fn checkpoint(&self, state: &State<D>) -> Result<(), String> {
         let (nc, b3) = checkpoint_paths(self.work, state.step);
         work::write_checked(&nc, |tmp| {
             write_state_with(
@@ -105,7 +127,7 @@ impl Recorder<'_> {
                 state,
                 &self.names,
                 &[("stage", "impact checkpoint")],
-                &self.tables(),
+                &self.checkpoint_tables(),
             )
         })?;
         // The new checkpoint is complete: older ones may go.
@@ -174,7 +196,17 @@ fn breakdown<const D: usize>(e: &PhysicsError, state: &State<D>) -> Breakdown {
     }
 }
 
-impl<const D: usize> Observer<D> for Recorder<'_> {
+/// The window's particle identities as a table (one column).
+fn identities(ids: &[f64]) -> Table<'_> {
+    Table {
+        spec: schema::WINDOW_IDENTITY,
+        row_dim: "window_particle",
+        col_dim: ("window_identity_field", 1),
+        data: ids,
+    }
+}
+
+impl<const D: usize> Observer<D> for Recorder<'_, D> {
     fn after_step(&mut self, state: &State<D>, r: &StepReport<D>) -> ControlFlow<()> {
         if !self.order.is_empty() {
             let p = &state.particles;
@@ -225,9 +257,12 @@ impl<const D: usize> Observer<D> for Recorder<'_> {
     }
 }
 
-/// The newest checkpoint in `work` whose checksum holds: its state, history and
-/// time-series rows.
-fn newest_checkpoint<const D: usize>(work: &Path) -> Option<(State<D>, Vec<f64>, Vec<f64>)> {
+/// What a checkpoint holds: the state, the history and time-series rows, and a
+/// window's rows and particle identities (empty for the full box).
+type Checkpoint<const D: usize> = (State<D>, Vec<f64>, Vec<f64>, Option<(Vec<f64>, Vec<f64>)>);
+
+/// The newest checkpoint in `work` whose checksum holds.
+fn newest_checkpoint<const D: usize>(work: &Path, window: bool) -> Option<Checkpoint<D>> {
     let mut steps: Vec<u64> = fs::read_dir(work)
         .ok()?
         .filter_map(|e| {
@@ -247,8 +282,45 @@ fn newest_checkpoint<const D: usize>(work: &Path) -> Option<(State<D>, Vec<f64>,
         let state = read_state::<D>(&nc).ok()?;
         let history = read_column(&nc, schema::HISTORY.name).ok()?;
         let series = read_column(&nc, schema::SERIES.name).ok()?;
-        Some((state, history, series))
+        let window = if window {
+            Some((
+                read_column(&nc, schema::WINDOW.name).ok()?,
+                read_column(&nc, schema::WINDOW_IDENTITY.name).ok()?,
+            ))
+        } else {
+            None
+        };
+        Some((state, history, series, window))
     })
+}
+
+/// Step `state` until `target` (s), as [`Solver::advance_to`] does, with a window's
+/// edges made ready at the start of every step (from the state alone, so a resumed run
+/// repeats the steps) and its piston moved on after it.
+fn advance<const D: usize>(
+    solver: &mut Solver<D>,
+    state: &mut State<D>,
+    target: f64,
+    recorder: &mut Recorder<'_, D>,
+) -> Result<Result<Outcome, PhysicsError>, String> {
+    while state.t < target {
+        if let Some(w) = recorder.window.as_mut()
+            && w.prepare(state, &mut solver.domain)?
+        {
+            recorder.order = x_order(state);
+        }
+        let report = match solver.step(state, target) {
+            Ok(r) => r,
+            Err(e) => return Ok(Err(e)),
+        };
+        if let Some(w) = recorder.window.as_mut() {
+            w.stepped(state, report.dt);
+        }
+        if recorder.after_step(state, &report).is_break() {
+            return Ok(Ok(Outcome::Stopped));
+        }
+    }
+    Ok(Ok(Outcome::Reached))
 }
 
 impl ImpactStage {
@@ -295,33 +367,55 @@ impl ImpactStage {
         };
         let names = [materials.0[0].name.as_str(), materials.0[1].name.as_str()];
         let work = ctx.work_dir;
-        let (mut state, history, series) = match newest_checkpoint::<D>(work) {
-            Some((s, h, series)) => {
+        let mut window = match self.config.geometry.is_window() {
+            true => Some(Window::<D>::new(
+                &self.config.geometry,
+                [&materials.0[0], &materials.0[1]],
+                p.v0,
+                p.smoothing,
+            )?),
+            false => None,
+        };
+        let (mut state, history, series) = match newest_checkpoint::<D>(work, window.is_some()) {
+            Some((s, h, series, rows)) => {
                 note!(
                     "impact: resuming from the checkpoint at step {} (t = {:e} s)",
                     s.step,
                     s.t
                 );
+                if let (Some(w), Some((rows, ids))) = (window.as_mut(), rows) {
+                    w.resume(rows, ids)?;
+                }
                 (s, h, series)
             }
             None => {
                 let mut s: State<D> = read_state(&ctx.inputs[0])?;
-                let mut dv = Vector::<D>::zeros();
-                dv[0] = -p.v0;
-                s.particles.boost(dv);
+                match window.as_mut() {
+                    Some(w) => s = w.start(s)?,
+                    None => {
+                        let mut dv = Vector::<D>::zeros();
+                        dv[0] = -p.v0;
+                        s.particles.boost(dv);
+                    }
+                }
                 (s, Vec::new(), Vec::new())
             }
+        };
+        let start = match &window {
+            Some(w) => w.start_time()?,
+            None => 0.0,
         };
         let mut series = SeriesRecorder::new(
             Bins::of(&self.config, p.series_bin_width),
             materials.clone(),
-            p.t_end,
+            (start, p.t_end),
             p.series_count,
             series,
         );
         if state.step == 0 {
             series.observe(&state)?;
         }
+
         let mut solver = Solver::new(
             materials.clone(),
             scene::domain::<D>(&self.config, -p.v0),
@@ -376,13 +470,14 @@ impl ImpactStage {
             progress: Progress::new("impact", state.t / p.t_end),
             order: x_order(&state),
             crossed: None,
+            window,
         };
         for (k, &target) in targets.iter().enumerate() {
             let snap = snapshot(k);
             if state.t >= target && work::verify(&snap) == Verdict::Whole {
                 continue;
             }
-            let reached = solver.advance_to(&mut state, target, &mut recorder);
+            let reached = advance(&mut solver, &mut state, target, &mut recorder)?;
             reached.map_err(|e| StageError::Breakdown(breakdown(&e, &state)))?;
             if let Some(b) = recorder.crossed.take() {
                 return Err(StageError::Breakdown(b));
@@ -390,16 +485,40 @@ impl ImpactStage {
             if let Some(e) = recorder.error.take() {
                 return Err(format!("checkpoint: {e}").into());
             }
-            work::write_checked(&snap, |tmp| write_state_with(tmp, &state, &names, &[], &[]))?;
+            let ids = recorder.window.as_ref().map(|w| identities(&w.ids));
+            work::write_checked(&snap, |tmp| {
+                write_state_with(tmp, &state, &names, &[], ids.as_slice())
+            })?;
         }
         recorder.progress.finish();
         // Only one snapshot at a time in memory from here on.
         drop((solver, state));
         let attrs = output_attributes(self.name(), ctx.key, &self.params, &[])?;
+        let everyone = match &recorder.window {
+            Some(w) => {
+                let all = window::everyone::<D>(
+                    &self.config.geometry,
+                    [&materials.0[0], &materials.0[1]],
+                    w.next_id as usize,
+                )?;
+                Some((all.m, all.material))
+            }
+            None => None,
+        };
+        let load = |k: usize| {
+            let state = read_state::<D>(&snapshot(k))?;
+            match &everyone {
+                Some((m, material)) => {
+                    let ids = read_column(&snapshot(k), schema::WINDOW_IDENTITY.name)?;
+                    over_everyone(&state, &ids, m, material)
+                }
+                None => Ok(state),
+            }
+        };
         Ok(write_snapshots(
             &ctx.output_path(self),
             targets.len(),
-            |k| read_state::<D>(&snapshot(k)),
+            load,
             &names,
             &as_pairs(&attrs),
             &recorder.tables(),

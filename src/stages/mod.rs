@@ -31,6 +31,7 @@ pub mod series;
 pub mod slab;
 pub mod tube;
 pub mod waves;
+pub mod window;
 
 /// The global attributes every stage output carries: program, stage, key, parameters
 /// (YAML), followed by the stage's own `extra` ones.

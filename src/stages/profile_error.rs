@@ -32,7 +32,7 @@ pub fn l1_errors<const D: usize>(
     let mut weights = Vec::with_capacity(n);
     let mut simulated: [Vec<f64>; 3] = Default::default();
     let mut expected: [Vec<f64>; 3] = Default::default();
-    for i in 0..n {
+    for i in (0..n).filter(|&i| p.is_present(i)) {
         let m = materials.get(p.material[i]);
         let pressure = m
             .eos

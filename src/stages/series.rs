@@ -15,6 +15,8 @@ use crate::sph::particles::{Materials, State};
 pub struct SeriesRecorder {
     bins: Bins,
     materials: Materials,
+    /// Time of the first record, s (0, or a window's first instant).
+    start: f64,
     /// Requested spacing in time, s.
     every: f64,
     /// Number of records requested after t = 0 (record k at k * every, k = 0..=count).
@@ -24,14 +26,21 @@ pub struct SeriesRecorder {
 }
 
 impl SeriesRecorder {
-    /// `count` records over `t_end` (plus the one at t = 0), continuing `rows` from a
-    /// checkpoint.
-    pub fn new(bins: Bins, materials: Materials, t_end: f64, count: u32, rows: Vec<f64>) -> Self {
+    /// `count` records over (`start`, `t_end`] (plus the one at `start`, which is 0
+    /// unless a window starts later), continuing `rows` from a checkpoint.
+    pub fn new(
+        bins: Bins,
+        materials: Materials,
+        (start, t_end): (f64, f64),
+        count: u32,
+        rows: Vec<f64>,
+    ) -> Self {
         Self {
             bins,
             materials,
+            start,
             every: if count > 0 {
-                t_end / count as f64
+                (t_end - start) / count as f64
             } else {
                 f64::INFINITY
             },
@@ -56,7 +65,7 @@ impl SeriesRecorder {
             return Ok(());
         }
         // The comparison allows for the round-off of t accumulated over many steps.
-        if state.t < next as f64 * self.every * (1.0 - 1e-12) {
+        if state.t < (self.start + next as f64 * self.every) * (1.0 - 1e-12) {
             return Ok(());
         }
         let fields = section_average(state, &self.materials, &self.bins)
@@ -132,7 +141,7 @@ mod tests {
             count: 2,
         };
         let materials = Materials(vec![Material::water(), Material::gold()]);
-        let mut rec = SeriesRecorder::new(bins, materials.clone(), 1.0, 4, Vec::new());
+        let mut rec = SeriesRecorder::new(bins, materials.clone(), (0.0, 1.0), 4, Vec::new());
         for t in [0.0, 0.1, 0.2, 0.26, 0.3, 0.5, 0.74, 0.76, 1.0, 1.1] {
             rec.observe(&state(t)).unwrap();
         }
@@ -156,7 +165,7 @@ mod tests {
             count: 2,
         };
         let materials = Materials(vec![Material::water(), Material::gold()]);
-        let mut rec = SeriesRecorder::new(bins, materials, 1.0, 0, Vec::new());
+        let mut rec = SeriesRecorder::new(bins, materials, (0.0, 1.0), 0, Vec::new());
         rec.observe(&state(0.0)).unwrap();
         assert!(rec.rows.is_empty());
     }

@@ -1,0 +1,646 @@
+//! The window that follows the transmitted shock (geometry.window). The box the
+//! geometry describes is virtual: its times, positions and inclusions are the full
+//! box's, but particles exist only in a window around the zone where something
+//! happens. The window starts at the moment the wall shock reaches the suspension
+//! (the full box's contact time), with the water next to the suspension already in its
+//! exact wall-shock state (at rest, compressed along x as the shock leaves it) and the
+//! unshocked suspension where the full box has it then.
+//!
+//! Behind, a piston closes the window: a mirror-ghost wall that moves, each step, as
+//! the material beyond it would, were the window's material continued there. The
+//! pressure of the material within a kernel support of the piston drives a wave into
+//! that virtual medium, and the piston takes the velocity the wave gives it: on the
+//! medium's Hugoniot from its state (the water column's wall-shock state at the start,
+//! so the shock reflected from the contact goes out as into an endless column), and
+//! after material has left, on the acoustic line of the mixture there (wood's sound
+//! speed). A wall that merely followed the mean velocity next to it would not hold:
+//! nothing would oppose a layer drifting towards it, and it ran away in the first
+//! nanosecond. The reflection is measured in tests/window.rs. When more than `behind`
+//! of material lies behind the front, the material farther back leaves and the piston
+//! moves up to the cut. Ahead, a wall moving with the undisturbed suspension (-v0)
+//! closes the window; the lattice layers beyond it enter, at their full-box positions,
+//! whenever fewer than `ahead` metres lie ahead of the front. At P0 = 0 the undisturbed
+//! suspension exerts nothing on anything, so a layer's entry changes no rate.
+//!
+//! Everything entering and leaving is booked (mass, x momentum, total energy), with
+//! the piston's position and the lattice layer next to enter, in one row per step;
+//! the rows and the particles' identities (their order of entry) go into every
+//! checkpoint, and each step's changes are made at its start from the state alone, so
+//! a resumed window run repeats an uninterrupted one bit for bit.
+
+use super::geometry::{fill_layers, initial_layers, lattice_shape, place_inclusions};
+use super::inclusions::CentreIndex;
+use crate::config::{GeometryParams, WindowParams};
+use crate::physics::hugoniot::shock_from_reference;
+use crate::physics::kernel::WendlandC2;
+use crate::physics::material::Material;
+use crate::physics::mixture::{contact_time, shock_from_state};
+use crate::sph::Vector;
+use crate::sph::domain::{Axis, Domain, Wall};
+use crate::sph::particles::{Particles, State};
+
+/// Columns of one window row, in order: t (s), piston position (m), piston velocity
+/// (m/s), right wall position (m), particles held, next lattice layer to enter, next
+/// particle identity, then the mass, x momentum and total energy that have entered and
+/// that have left (cumulative; per unit cross-section area in 1D, length in 2D), then
+/// the medium beyond the piston (see [`Beyond`]).
+pub const WINDOW_COLS: usize = 18;
+
+/// A particle counts as disturbed (behind the front) when its x velocity differs from
+/// the undisturbed -v0 by more than this share of v0.
+const DISTURBED: f64 = 1e-3;
+
+/// What has crossed the window's edges, cumulative.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Books {
+    /// Mass, x momentum and total energy that entered (kg, kg m/s, J).
+    pub entered: [f64; 3],
+    /// The same that left.
+    pub left: [f64; 3],
+}
+
+/// The medium the piston stands for: what lies beyond it, and how it answers a
+/// pressure with a velocity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Beyond {
+    /// One material at rest density `rho` and energy `e` (pressure `p`), moving at `u`:
+    /// its Hugoniot from that state.
+    Material {
+        /// Material id.
+        id: u8,
+        /// Density, kg/m3.
+        rho: f64,
+        /// Specific internal energy, J/kg.
+        e: f64,
+        /// Pressure, Pa.
+        p: f64,
+        /// Velocity, m/s.
+        u: f64,
+    },
+    /// A mixture at pressure `p` moving at `u` with acoustic impedance `z` (kg m-2 s-1).
+    Acoustic {
+        /// Pressure, Pa.
+        p: f64,
+        /// Velocity, m/s.
+        u: f64,
+        /// Impedance rho c, kg m-2 s-1.
+        z: f64,
+    },
+}
+
+impl Beyond {
+    /// The velocity of the medium beyond a low-side piston that presses on it with
+    /// pressure `p`: a left-going wave pushes it towards -x as the pressure rises.
+    fn velocity(&self, materials: [&Material; 2], p: f64) -> Result<f64, String> {
+        match *self {
+            Beyond::Material {
+                id,
+                rho,
+                e,
+                p: p1,
+                u,
+            } => {
+                if p == p1 {
+                    return Ok(u);
+                }
+                let m = materials[usize::from(id).min(1)];
+                Ok(u - shock_from_state(m, rho, e, p)?.up)
+            }
+            Beyond::Acoustic { p: p1, u, z } => Ok(u - (p - p1) / z),
+        }
+    }
+
+    /// The columns of a window row that record it: kind (0 material, 1 acoustic), then
+    /// four numbers.
+    fn as_row(&self) -> [f64; 5] {
+        match *self {
+            Beyond::Material { id, rho, e, p, u } => [f64::from(id), rho, e, p, u],
+            Beyond::Acoustic { p, u, z } => [-1.0, p, u, z, 0.0],
+        }
+    }
+
+    fn from_row(r: &[f64]) -> Self {
+        if r[0] < 0.0 {
+            Beyond::Acoustic {
+                p: r[1],
+                u: r[2],
+                z: r[3],
+            }
+        } else {
+            Beyond::Material {
+                id: r[0] as u8,
+                rho: r[1],
+                e: r[2],
+                p: r[3],
+                u: r[4],
+            }
+        }
+    }
+}
+
+/// The mean state of the particles next to the piston: volume-weighted pressure,
+/// mass-weighted x velocity, density and Wood's impedance of the mixture.
+#[derive(Clone, Copy, Debug)]
+struct Layer {
+    p: f64,
+    /// The pressure the piston answers: each particle's weighted by its pair with its
+    /// own image, so the particles nearest the wall, whose images it moves, set it.
+    drive: f64,
+    u: f64,
+    z: f64,
+    /// Where the layer is one material: its id, density (mass over volume) and
+    /// mass-weighted specific internal energy.
+    single: Option<(u8, f64, f64)>,
+}
+
+/// The window's own state beside the particles.
+pub struct Window<const D: usize> {
+    geometry: GeometryParams,
+    params: WindowParams,
+    fluid: Material,
+    metal: Material,
+    centres: Vec<Vector<D>>,
+    spacing: f64,
+    layers: usize,
+    v0: f64,
+    /// Width over which the piston takes the mean state next to it, m.
+    reach: f64,
+    /// h over the particle size.
+    smoothing: f64,
+    /// The piston: position (m) and the velocity it moves at this step (m/s).
+    pub piston: (f64, f64),
+    /// The first lattice layer not yet in the window.
+    pub next_layer: usize,
+    /// The medium the piston stands for.
+    pub beyond: Beyond,
+    /// Each particle's identity (its order of entry), aligned with the particles.
+    pub ids: Vec<f64>,
+    /// The identity the next particle to enter gets.
+    pub next_id: u64,
+    /// What has entered and left.
+    pub books: Books,
+    /// One row of [`WINDOW_COLS`] per step (and one at the start).
+    pub rows: Vec<f64>,
+}
+
+impl<const D: usize> Window<D> {
+    /// The window of `geometry` (which has one) hit at `v0`, with the kernel support
+    /// factor `smoothing`.
+    pub fn new(
+        geometry: &GeometryParams,
+        materials: [&Material; 2],
+        v0: f64,
+        smoothing: f64,
+    ) -> Result<Self, String> {
+        let params = geometry
+            .window
+            .ok_or("the scene has no window (geometry.window)")?;
+        let centres = if geometry.has_inclusions() {
+            place_inclusions::<D>(geometry, geometry.seed)?
+        } else {
+            vec![]
+        };
+        let (spacing, layers, _) = lattice_shape(geometry);
+        Ok(Self {
+            geometry: geometry.clone(),
+            params,
+            fluid: materials[0].clone(),
+            metal: materials[1].clone(),
+            centres,
+            spacing,
+            layers,
+            v0,
+            reach: WendlandC2::<D>::support(smoothing * spacing),
+            smoothing,
+            piston: (f64::NAN, 0.0),
+            beyond: Beyond::Acoustic {
+                p: 0.0,
+                u: 0.0,
+                z: f64::INFINITY,
+            },
+            next_layer: initial_layers(geometry).end,
+            ids: Vec::new(),
+            next_id: 0,
+            books: Books::default(),
+            rows: Vec::new(),
+        })
+    }
+
+    /// The moment the window starts: when the wall shock reaches the suspension, s.
+    pub fn start_time(&self) -> Result<f64, String> {
+        contact_time(&self.fluid, self.v0, self.geometry.fluid_length)
+    }
+
+    /// The full box's state at the start time, over the window: the relaxed lattice
+    /// of the window's initial layers with its water in the wall-shock state (at rest,
+    /// each node where the shock has compressed the column towards the wall) and its
+    /// suspension moved on at -v0.
+    pub fn start(&mut self, mut relaxed: State<D>) -> Result<State<D>, String> {
+        let t0 = self.start_time()?;
+        let g = &self.geometry;
+        let shocked = shock_from_reference(&self.fluid, self.v0)?;
+        let rho0 = self
+            .fluid
+            .eos
+            .reference_density()
+            .ok_or_else(|| format!("'{}' has no reference density", self.fluid.name))?;
+        let squeeze = rho0 / shocked.rho;
+        let wall = -g.fluid_length;
+        let p = &mut relaxed.particles;
+        for i in 0..p.len() {
+            if p.x[i][0] < 0.0 {
+                p.x[i][0] = wall + (p.x[i][0] - wall) * squeeze;
+                p.rho[i] = shocked.rho;
+                p.v[i] = Vector::zeros();
+                p.e_tot[i] = shocked.e;
+            } else {
+                let e = p.internal_energy(i);
+                p.x[i][0] -= self.v0 * t0;
+                p.v[i][0] = -self.v0;
+                p.e_tot[i] = e + 0.5 * p.v[i].norm_squared();
+            }
+        }
+        let first = initial_layers(g).start;
+        self.piston = (wall + first as f64 * self.spacing * squeeze, 0.0);
+        self.beyond = Beyond::Material {
+            id: 0,
+            rho: shocked.rho,
+            e: shocked.e,
+            p: shocked.p,
+            u: 0.0,
+        };
+        self.ids = (0..p.len()).map(|i| i as f64).collect();
+        self.next_id = p.len() as u64;
+        relaxed.t = t0;
+        relaxed.step = 0;
+        self.record(&relaxed);
+        Ok(relaxed)
+    }
+
+    /// Take the window's state from a checkpoint's rows and identities.
+    pub fn resume(&mut self, rows: Vec<f64>, ids: Vec<f64>) -> Result<(), String> {
+        let last = rows
+            .chunks_exact(WINDOW_COLS)
+            .next_back()
+            .ok_or("the checkpoint holds no window row")?;
+        self.piston = (last[1], last[2]);
+        self.next_layer = last[5] as usize;
+        self.next_id = last[6] as u64;
+        self.books = Books {
+            entered: [last[7], last[8], last[9]],
+            left: [last[10], last[11], last[12]],
+        };
+        self.beyond = Beyond::from_row(&last[13..18]);
+        self.ids = ids;
+        self.rows = rows;
+        Ok(())
+    }
+
+    /// Position of the wall ahead at time t, m: the lower face of the next layer to
+    /// enter, moving with the undisturbed suspension.
+    fn right_wall(&self, t: f64) -> f64 {
+        -self.geometry.fluid_length + self.next_layer as f64 * self.spacing - self.v0 * t
+    }
+
+    /// The front: the farthest particle whose velocity the shock has changed, m.
+    fn front(&self, p: &Particles<D>) -> Option<f64> {
+        (0..p.len())
+            .filter(|&i| (p.v[i][0] + self.v0).abs() > DISTURBED * self.v0)
+            .map(|i| p.x[i][0])
+            .max_by(f64::total_cmp)
+    }
+
+    /// Make the window ready for the step that starts at `state`: let layers in and
+    /// material out as the front requires, set the piston's velocity, and put both
+    /// walls into `domain`. Returns whether particles entered or left.
+    pub fn prepare(
+        &mut self,
+        state: &mut State<D>,
+        domain: &mut Domain<D>,
+    ) -> Result<bool, String> {
+        let t = state.t;
+        let mut changed = false;
+        if let Some(front) = self.front(&state.particles) {
+            changed |= self.let_in(state, front + self.params.ahead)?;
+            changed |= self.let_out(state, front)?;
+        }
+        if let Some(layer) = self.layer_at_piston(&state.particles)? {
+            self.piston.1 = self
+                .beyond
+                .velocity([&self.fluid, &self.metal], layer.drive)?;
+        }
+        let (x, u) = self.piston;
+        domain.axes[0] = Axis::Walls {
+            lo: Some(Wall {
+                x0: x - u * t,
+                velocity: u,
+            }),
+            hi: Some(Wall {
+                x0: self.right_wall(0.0),
+                velocity: -self.v0,
+            }),
+        };
+        Ok(changed)
+    }
+
+    /// Let in the lattice layers that lie below `need` (m) at the state's time, each
+    /// node where the full box has it then, at rest relative to the suspension.
+    fn let_in(&mut self, state: &mut State<D>, need: f64) -> Result<bool, String> {
+        let t = state.t;
+        let first = self.next_layer;
+        let mut end = first;
+        while end < self.layers
+            && -self.geometry.fluid_length + end as f64 * self.spacing - self.v0 * t < need
+        {
+            end += 1;
+        }
+        if end == first {
+            return Ok(false);
+        }
+        let index = CentreIndex::new(
+            &self.centres,
+            self.geometry.diameter,
+            self.geometry.cross_section,
+        );
+        let mut layers = fill_layers(&self.geometry, &self.fluid, &self.metal, &index, first..end)?;
+        let p = &mut state.particles;
+        for i in 0..layers.len() {
+            let e = layers.internal_energy(i);
+            layers.x[i][0] -= self.v0 * t;
+            layers.v[i][0] = -self.v0;
+            layers.e_tot[i] = e + 0.5 * layers.v[i].norm_squared();
+            let (m, v, e_tot) = (layers.m[i], layers.v[i][0], layers.e_tot[i]);
+            self.books.entered[0] += m;
+            self.books.entered[1] += m * v;
+            self.books.entered[2] += m * e_tot;
+            p.x.push(layers.x[i]);
+            p.v.push(layers.v[i]);
+            p.m.push(m);
+            p.rho.push(layers.rho[i]);
+            p.e_tot.push(e_tot);
+            p.material.push(layers.material[i]);
+            self.ids.push(self.next_id as f64);
+            self.next_id += 1;
+        }
+        self.next_layer = end;
+        Ok(true)
+    }
+
+    /// Remove the material more than `behind` behind `front` once a diameter more than
+    /// that has gathered, and move the piston up to the cut: half a layer's width
+    /// (as compressed there) below it, so its images stand where the removed layer was.
+    fn let_out(&mut self, state: &mut State<D>, front: f64) -> Result<bool, String> {
+        if front - self.piston.0 <= self.params.behind + self.geometry.diameter {
+            return Ok(false);
+        }
+        let cut = front - self.params.behind;
+        let p = &mut state.particles;
+        // The piston goes halfway between the last layer below the cut and the first
+        // above it (each the mean x of the particles within a layer's width of the
+        // cut, that width as compressed there), so the images of the first kept layer
+        // stand where the removed one was. What lies below a quarter of a layer above
+        // it leaves: in a disordered layer a particle may stand below the halfway
+        // plane, and none may stand at the wall.
+        let area = self.spacing.powi(D as i32 - 1);
+        let near: Vec<usize> = (0..p.len())
+            .filter(|&i| (p.x[i][0] - cut).abs() < self.reach)
+            .collect();
+        let gap = if near.is_empty() {
+            self.spacing
+        } else {
+            near.iter()
+                .map(|&i| p.m[i] / (p.rho[i] * area))
+                .sum::<f64>()
+                / near.len() as f64
+        };
+        let mean_x = |above: bool| {
+            let xs: Vec<f64> = near
+                .iter()
+                .map(|&i| p.x[i][0])
+                .filter(|&x| (x >= cut) == above && (x - cut).abs() < gap)
+                .collect();
+            (!xs.is_empty()).then(|| xs.iter().sum::<f64>() / xs.len() as f64)
+        };
+        let piston = match (mean_x(false), mean_x(true)) {
+            (Some(a), Some(b)) => 0.5 * (a + b),
+            _ => cut - 0.5 * gap,
+        };
+        let keep: Vec<bool> = p.x.iter().map(|x| x[0] >= piston + 0.25 * gap).collect();
+        for i in (0..p.len()).filter(|&i| !keep[i]) {
+            self.books.left[0] += p.m[i];
+            self.books.left[1] += p.m[i] * p.v[i][0];
+            self.books.left[2] += p.m[i] * p.e_tot[i];
+        }
+        retain(p, &keep);
+        let mut k = 0;
+        self.ids.retain(|_| {
+            k += 1;
+            keep[k - 1]
+        });
+        self.piston.0 = piston;
+        // What lies beyond the piston now is the material it cut, continued at its
+        // state: on its own Hugoniot where it is one material, else acoustically.
+        if let Some(layer) = self.layer_at_piston(p)? {
+            self.beyond = match layer.single {
+                Some((id, rho, e)) => Beyond::Material {
+                    id,
+                    rho,
+                    e,
+                    // The pressure of that mean state, so that it answers itself with u.
+                    p: [&self.fluid, &self.metal][usize::from(id)]
+                        .eos
+                        .state(rho, e)
+                        .map_err(|err| format!("window: the state beyond the piston: {err:?}"))?
+                        .p,
+                    u: layer.u,
+                },
+                None => Beyond::Acoustic {
+                    p: layer.p,
+                    u: layer.u,
+                    z: layer.z,
+                },
+            };
+        }
+        Ok(true)
+    }
+
+    /// The mean state of the particles within the kernel's reach of the piston (None
+    /// when there are none).
+    fn layer_at_piston(&self, p: &Particles<D>) -> Result<Option<Layer>, String> {
+        let materials = [&self.fluid, &self.metal];
+        let (mut volume, mut mass, mut pv, mut momentum, mut compliance, mut energy) =
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut ids = [false; 2];
+        let (mut weights, mut weighted_p) = (0.0, 0.0);
+        for i in 0..p.len() {
+            if p.x[i][0] >= self.piston.0 + self.reach {
+                continue;
+            }
+            let m = materials[usize::from(p.material[i]).min(1)];
+            let e = p.internal_energy(i);
+            ids[usize::from(p.material[i]).min(1)] = true;
+            energy += p.m[i] * e;
+            let s = m.eos.state(p.rho[i], e).map_err(|e| {
+                format!(
+                    "window: particle {i} ({}) next to the piston: {e:?}",
+                    m.name
+                )
+            })?;
+            let v = p.m[i] / p.rho[i];
+            volume += v;
+            mass += p.m[i];
+            pv += s.p * v;
+            momentum += p.m[i] * p.v[i][0];
+            compliance += v / (p.rho[i] * s.c * s.c);
+            // The weight of the particle's pair with its own image.
+            let h = self.smoothing * v.powf(1.0 / D as f64);
+            let w = v * WendlandC2::<D>::w(2.0 * (p.x[i][0] - self.piston.0).abs(), h);
+            weights += w;
+            weighted_p += w * s.p;
+        }
+        if mass == 0.0 {
+            return Ok(None);
+        }
+        let rho = mass / volume;
+        // Wood: the mixture's compressibility is the volume-weighted mean of its phases'.
+        let bulk = volume / compliance;
+        let single = match ids {
+            [true, false] => Some(0),
+            [false, true] => Some(1),
+            _ => None,
+        };
+        Ok(Some(Layer {
+            p: pv / volume,
+            drive: if weights > 0.0 {
+                weighted_p / weights
+            } else {
+                pv / volume
+            },
+            u: momentum / mass,
+            z: (rho * bulk).sqrt(),
+            single: single.map(|id| (id, rho, energy / mass)),
+        }))
+    }
+
+    /// After a step of `dt` that ended at `state`: move the piston on and book the row.
+    pub fn stepped(&mut self, state: &State<D>, dt: f64) {
+        self.piston.0 += self.piston.1 * dt;
+        self.record(state);
+    }
+
+    fn record(&mut self, state: &State<D>) {
+        let b = &self.books;
+        self.rows.extend_from_slice(&[
+            state.t,
+            self.piston.0,
+            self.piston.1,
+            self.right_wall(state.t),
+            state.particles.len() as f64,
+            self.next_layer as f64,
+            self.next_id as f64,
+            b.entered[0],
+            b.entered[1],
+            b.entered[2],
+            b.left[0],
+            b.left[1],
+            b.left[2],
+        ]);
+        self.rows.extend_from_slice(&self.beyond.as_row());
+    }
+}
+
+/// Every particle that was ever in the window of `geometry`, `count` of them, in order
+/// of entry (the order of the output's particle axis): the lattice layers from the
+/// window's first to the last that entered, at the start state of the lattice (its
+/// masses and materials never change; its positions are where the full box has them
+/// at t = 0, which is what the inclusions' membership is read from).
+pub fn everyone<const D: usize>(
+    geometry: &GeometryParams,
+    [fluid, metal]: [&Material; 2],
+    count: usize,
+) -> Result<Particles<D>, String> {
+    let (_, nx, ny) = lattice_shape(geometry);
+    let per_layer = ny.pow(D as u32 - 1);
+    let first = initial_layers(geometry).start;
+    if !count.is_multiple_of(per_layer) || first + count / per_layer > nx {
+        return Err(format!(
+            "a window of {count} particles is not a run of whole lattice layers ({per_layer} nodes each) from layer {first} of {nx}"
+        ));
+    }
+    let centres = if geometry.has_inclusions() {
+        place_inclusions::<D>(geometry, geometry.seed)?
+    } else {
+        vec![]
+    };
+    let index = CentreIndex::new(&centres, geometry.diameter, geometry.cross_section);
+    fill_layers(
+        geometry,
+        fluid,
+        metal,
+        &index,
+        first..first + count / per_layer,
+    )
+}
+
+/// Keep the particles whose flag is set, in order.
+fn retain<const D: usize>(p: &mut Particles<D>, keep: &[bool]) {
+    fn filter<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
+        let mut k = 0;
+        v.retain(|_| {
+            k += 1;
+            keep[k - 1]
+        });
+    }
+    filter(&mut p.x, keep);
+    filter(&mut p.v, keep);
+    filter(&mut p.m, keep);
+    filter(&mut p.rho, keep);
+    filter(&mut p.e_tot, keep);
+    filter(&mut p.material, keep);
+}
+
+/// A snapshot over every particle that was ever in the window (`m`, `material` by
+/// identity): those in it at that moment (`ids`) where they are, the others with NaN
+/// position, velocity, density and energy.
+pub fn over_everyone<const D: usize>(
+    state: &State<D>,
+    ids: &[f64],
+    m: &[f64],
+    material: &[u8],
+) -> Result<State<D>, String> {
+    let n = m.len();
+    let nan = Vector::<D>::repeat(f64::NAN);
+    let mut p = Particles {
+        x: vec![nan; n],
+        v: vec![nan; n],
+        m: m.to_vec(),
+        rho: vec![f64::NAN; n],
+        e_tot: vec![f64::NAN; n],
+        material: material.to_vec(),
+    };
+    if ids.len() != state.particles.len() {
+        return Err(format!(
+            "window snapshot: {} identities for {} particles",
+            ids.len(),
+            state.particles.len()
+        ));
+    }
+    let s = &state.particles;
+    for (i, &id) in ids.iter().enumerate() {
+        let j = id as usize;
+        if j >= n || s.material[i] != material[j] || s.m[i] != m[j] {
+            return Err(format!(
+                "window snapshot: particle {i} has no identity {id} in the window's record"
+            ));
+        }
+        p.x[j] = s.x[i];
+        p.v[j] = s.v[i];
+        p.rho[j] = s.rho[i];
+        p.e_tot[j] = s.e_tot[i];
+    }
+    Ok(State {
+        particles: p,
+        t: state.t,
+        step: state.step,
+    })
+}

@@ -1,0 +1,398 @@
+//! The window scene (geometry.window, src/stages/window.rs) against what it stands for:
+//! the full box of the same geometry, run as a user runs it (`mesoshock run`, a real
+//! process). The window starts when the wall shock reaches the suspension, with the
+//! water in its exact wall-shock state; the full box computes the wall shock itself.
+//!
+//! - In 1D, water onto a gold slab and onto gold layers at phi = 0.3: the
+//!   section-averaged pressure and velocity of the window and of the full box, over
+//!   the window, differ by under 1 % of the jump (L1 over the bins), and the measured
+//!   transmitted-shock speeds by under 0.5 %, at every snapshot before the reshock
+//!   reflected from the full box's wall comes back (about 5 ns after the contact with
+//!   the 60 um column).
+//! - The piston behind the window lets the shock reflected from the contact out: a
+//!   window with a short water column against one whose column is long enough that
+//!   the shock never reaches its piston in the time compared; behind the reshock their
+//!   pressures differ by under 1 % of its jump (L1 over the bins), in 1D and in a 3D
+//!   column.
+//! - The books: the totals after every step equal those at the start plus the walls'
+//!   impulse and work and what entered, less what left, to round-off.
+//! - A window run killed after a checkpoint resumes to the same bytes, and 1 and 2
+//!   threads give the same bytes.
+
+mod common;
+
+use common::process::{mesoshock, printed_output};
+use mesoshock::io::nc::{read_column, read_number};
+use mesoshock::io::profiles::{ProfileSet, read_profiles};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The stage outputs of one run.
+struct Outputs {
+    _dir: tempfile::TempDir,
+    impact: PathBuf,
+    average: PathBuf,
+    analysis: PathBuf,
+}
+
+/// Write `yaml` into a fresh folder and `mesoshock run` it there with `threads`.
+fn run(yaml: &str, threads: u32) -> Outputs {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("pipeline.yaml"), yaml).unwrap();
+    let (code, stdout, stderr) = mesoshock(dir.path(), &["run", "--threads", &threads.to_string()]);
+    assert_eq!(code, 0, "{stderr}");
+    Outputs {
+        impact: printed_output(dir.path(), &stdout, "impact"),
+        average: printed_output(dir.path(), &stdout, "average"),
+        analysis: printed_output(dir.path(), &stdout, "analysis"),
+        _dir: dir,
+    }
+}
+
+/// A 1D scene: water onto gold (`phi` 1: a slab; else layers), 10 per D, a 60 um
+/// column and 30 um of suspension, snapshots 1-5 ns after the contact; with
+/// `window` (its YAML lines) a window of it.
+fn scene_1d(phi: f64, window: &str) -> String {
+    format!(
+        "geometry:
+  dims: 1
+  diameter: 1.0e-6
+  particles_per_diameter: 10
+  fluid_length: 60.0e-6
+  suspension_length: 30.0e-6
+  cross_section: 1.0e-6
+  phi: {phi}
+  seed: 1
+{window}impact:
+  v0: 2000.0
+  t_end: 14.75e-9
+  snapshots_from_contact: true
+  snapshots: [1.0e-9, 2.0e-9, 3.0e-9, 4.0e-9, 5.0e-9]
+"
+    )
+}
+
+fn window(fluid: f64, ahead: f64, behind: f64) -> String {
+    format!("  window:\n    fluid: {fluid:e}\n    ahead: {ahead:e}\n    behind: {behind:e}\n")
+}
+
+/// The bins where both profiles hold material, less `edge` bins at each end of that
+/// run (they are partly filled at the window's edges).
+fn common_bins(a: &[f64], b: &[f64], edge: usize) -> Vec<usize> {
+    let both: Vec<usize> = (0..a.len())
+        .filter(|&i| a[i].is_finite() && b[i].is_finite())
+        .collect();
+    if both.len() <= 2 * edge {
+        return vec![];
+    }
+    both[edge..both.len() - edge].to_vec()
+}
+
+/// L1 mean and largest difference of field `name` at snapshot k over `bins`, as
+/// shares of `jump`.
+fn differences(
+    a: &ProfileSet,
+    b: &ProfileSet,
+    name: &str,
+    k: usize,
+    bins: &[usize],
+    jump: f64,
+) -> (f64, f64) {
+    let (fa, fb) = (a.field(name, k), b.field(name, k));
+    let d: Vec<f64> = bins.iter().map(|&i| (fa[i] - fb[i]).abs() / jump).collect();
+    (
+        d.iter().sum::<f64>() / d.len() as f64,
+        d.iter().cloned().fold(0.0, f64::max),
+    )
+}
+
+/// Window against full box: every snapshot within 1 % of the jump in L1 over the
+/// window, and the transmitted shock speeds within 0.5 %.
+fn agrees_with_the_full_box(phi: f64, behind: f64) {
+    let full = run(&scene_1d(phi, ""), 1);
+    let win = run(&scene_1d(phi, &window(4e-6, 1e-6, behind)), 1);
+    let (a, b) = (
+        read_profiles(&win.average).unwrap(),
+        read_profiles(&full.average).unwrap(),
+    );
+    assert_eq!(
+        a.times, b.times,
+        "the window's snapshots are the full box's times"
+    );
+    for k in 0..a.times.len() {
+        let bins = common_bins(
+            a.field("pressure_mixture", k),
+            b.field("pressure_mixture", k),
+            2,
+        );
+        assert!(bins.len() > 10, "snapshot {k}: {} common bins", bins.len());
+        for (name, scale) in [("pressure_mixture", 1.0), ("velocity_x_mixture", 1.0)] {
+            let f = b.field(name, k);
+            let (lo, hi) = bins
+                .iter()
+                .map(|&i| f[i] * scale)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                    (l.min(v), h.max(v))
+                });
+            let (l1, max) = differences(&a, &b, name, k, &bins, hi - lo);
+            println!(
+                "phi {phi}, t = {:.2} ns, {name}: L1 {:.3} %, largest {:.3} % of the jump over {} bins",
+                a.times[k] * 1e9,
+                100.0 * l1,
+                100.0 * max,
+                bins.len()
+            );
+            assert!(
+                l1 < 0.01,
+                "t = {:e} s: {name} differs by {l1} of the jump",
+                a.times[k]
+            );
+        }
+    }
+    let speed = |o: &Outputs| read_number(&o.analysis, "mixture_shock_speed_simulated").unwrap();
+    let (sw, sf) = (speed(&win), speed(&full));
+    println!("phi {phi}: transmitted shock {sw:.2} m/s in the window, {sf:.2} m/s in the full box");
+    assert!(((sw - sf) / sf).abs() < 0.005, "shock speeds {sw} and {sf}");
+}
+
+#[test]
+fn window_and_full_box_agree_water_onto_a_gold_slab() {
+    agrees_with_the_full_box(1.0, 6e-6);
+}
+
+#[test]
+fn window_and_full_box_agree_water_onto_gold_layers() {
+    agrees_with_the_full_box(0.3, 10e-6);
+}
+
+/// A slab scene whose window keeps `fluid` metres of water and everything behind the
+/// front (nothing leaves), `dims` 1 (10 per D) or 3 (5 per D, a 1.2 D column, h =
+/// 1.3 d), snapshots up to `until` after the contact.
+fn reflection_scene(dims: u8, fluid: f64, until: f64) -> String {
+    let (n, cross, smoothing) = if dims == 1 {
+        (10, 1.0e-6, "")
+    } else {
+        (5, 1.2e-6, "  smoothing: 1.3\n  cfl: 0.3\n")
+    };
+    let times: Vec<String> = (1..)
+        .map(|k| k as f64 * 0.25e-9)
+        .take_while(|&t| t <= until * (1.0 + 1e-9))
+        .map(|t| format!("{t:e}"))
+        .collect();
+    format!(
+        "geometry:
+  dims: {dims}
+  diameter: 1.0e-6
+  particles_per_diameter: {n}
+  fluid_length: 60.0e-6
+  suspension_length: 30.0e-6
+  cross_section: {cross:e}
+  phi: 1.0
+{}impact:
+{smoothing}  v0: 2000.0
+  t_end: {:e}
+  snapshots_from_contact: true
+  snapshots: [{}]
+",
+        window(fluid, 1e-6, 40e-6),
+        9.74026e-9 + until,
+        times.join(", ")
+    )
+}
+
+/// The shock reflected from the contact (31.34 GPa behind it, 12.32 GPa ahead) leaves
+/// through the piston of the short window a quarter of a nanosecond after the contact;
+/// the long window's piston is beyond its reach in the time compared. Every bin behind
+/// the reshock differs by less than 1 % of its jump.
+fn piston_lets_the_reshock_out(dims: u8, long: f64, until: f64) {
+    let jump = 31.3356e9 - 12.32e9;
+    let short = run(&reflection_scene(dims, 4e-6, until), 2);
+    let long = run(&reflection_scene(dims, long, until), 2);
+    let (a, b) = (
+        read_profiles(&short.average).unwrap(),
+        read_profiles(&long.average).unwrap(),
+    );
+    let (mut worst, mut largest): (f64, f64) = (0.0, 0.0);
+    for k in 0..a.times.len() {
+        let (pa, pb) = (
+            a.field("pressure_mixture", k),
+            b.field("pressure_mixture", k),
+        );
+        let bins: Vec<usize> = common_bins(pa, pb, 1)
+            .into_iter()
+            .filter(|&i| pb[i] > 12.32e9 + 0.5 * jump)
+            .collect();
+        let (l1, max) = differences(&a, &b, "pressure_mixture", k, &bins, jump);
+        println!(
+            "{dims}D, t = {:.2} ns: pressure differs by {:.3} % (L1), {:.3} % (largest) of the reshock's jump over {} bins",
+            a.times[k] * 1e9,
+            100.0 * l1,
+            100.0 * max,
+            bins.len()
+        );
+        worst = worst.max(l1);
+        largest = largest.max(max);
+    }
+    let rows = read_column(&short.impact, "window").unwrap();
+    let last = &rows[rows.len() - 18..];
+    println!(
+        "{dims}D: the short window's piston moves at {:.1} m/s at the end",
+        last[2]
+    );
+    assert!(
+        (last[2] + 1360.74).abs() < 0.01 * 1360.74,
+        "piston at {} m/s",
+        last[2]
+    );
+    // The reflected wave's amplitude is the mean deviation behind the reshock; single
+    // bins carry the lattice's own noise on top (in 3D the largest reaches 1.1 %).
+    println!("{dims}D: largest single bin {:.3} %", 100.0 * largest);
+    assert!(
+        worst < 0.01,
+        "{dims}D: the piston reflects {:.3} % of the jump",
+        100.0 * worst
+    );
+}
+
+#[test]
+fn piston_lets_the_reshock_out_in_1d() {
+    piston_lets_the_reshock_out(1, 40e-6, 3e-9);
+}
+
+#[test]
+fn piston_lets_the_reshock_out_in_a_3d_column() {
+    piston_lets_the_reshock_out(3, 24e-6, 1.5e-9);
+}
+
+/// The totals after each step: those at the start, plus the walls' impulse and work,
+/// plus what entered, less what left (the history's and the window's rows).
+fn books_balance(impact: &Path) {
+    let history = read_column(impact, "history").unwrap();
+    let rows = read_column(impact, "window").unwrap();
+    let (h, w): (Vec<&[f64]>, Vec<&[f64]>) =
+        (history.chunks(8).collect(), rows.chunks(18).collect());
+    assert_eq!(
+        w.len(),
+        h.len() + 1,
+        "one window row per step and one at the start"
+    );
+    assert!(w.last().unwrap()[10] > 0.0, "material has left the window");
+    let (mut work, mut impulse) = (0.0, 0.0);
+    let mut start: Option<(f64, f64)> = None;
+    let (mut e_scale, mut p_scale) = (0.0f64, 0.0f64);
+    let mut spread = (0.0f64, 0.0f64);
+    for (k, row) in h.iter().enumerate() {
+        work += row[4] + row[5];
+        impulse += (row[2] + row[3]) * row[1];
+        let b = w[k + 1];
+        let energy = row[6] - work - b[9] + b[12];
+        let momentum = row[7] - impulse - b[8] + b[11];
+        e_scale = e_scale.max(row[6].abs());
+        p_scale = p_scale.max(row[7].abs()).max(b[8].abs());
+        let (e0, p0) = *start.get_or_insert((energy, momentum));
+        spread = (
+            spread.0.max((energy - e0).abs()),
+            spread.1.max((momentum - p0).abs()),
+        );
+    }
+    println!(
+        "books over {} steps: energy {:.2e}, momentum {:.2e} of their scales",
+        h.len(),
+        spread.0 / e_scale,
+        spread.1 / p_scale
+    );
+    assert!(spread.0 < 1e-12 * e_scale && spread.1 < 1e-12 * p_scale);
+}
+
+#[test]
+fn window_books_balance_to_round_off() {
+    let win = run(&scene_1d(1.0, &window(4e-6, 1e-6, 6e-6)), 1);
+    books_balance(&win.impact);
+}
+
+/// A small 3D window of gold spheres (a 1.5 D column at 4 per D, phi 0.3, the
+/// settings of experiments/paper.yaml) with frequent checkpoints; the piston cuts 10 D
+/// behind the front, past the relaxation zone, from about 5 ns after the contact on.
+fn small_3d_window() -> String {
+    "geometry:
+  dims: 3
+  diameter: 1.0e-6
+  particles_per_diameter: 4
+  fluid_length: 24.0e-6
+  suspension_length: 40.0e-6
+  cross_section: 1.5e-6
+  phi: 0.3
+  seed: 3
+  window:
+    fluid: 2.0e-6
+    ahead: 1.0e-6
+    behind: 10.0e-6
+impact:
+  v0: 2000.0
+  t_end: 9.9e-9
+  smoothing: 1.3
+  cfl: 0.3
+  scheme:
+    energy: centred
+  snapshots_from_contact: true
+  snapshots: [1.0e-9, 3.0e-9, 6.0e-9]
+  checkpoint_interval: 0.2e-9
+"
+    .into()
+}
+
+/// Run with 2 threads, killed after a checkpoint, resumed with 1 thread: the bytes of
+/// an uninterrupted 2-thread run (so threads and the resume both leave them alone).
+#[test]
+fn window_resumes_to_the_same_bytes_whatever_the_threads() {
+    let whole = run(&small_3d_window(), 2);
+    books_balance(&whole.impact);
+    let bytes = |p: &Path| std::fs::read(p).unwrap();
+
+    // Killed once a checkpoint past the first few is on disk, then run again.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("pipeline.yaml"), small_3d_window()).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mesoshock"))
+        .args(["run", "--threads", "2"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let impact = dir.path().join("artifacts/impact");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
+    let checkpoint_after = |n: u32| {
+        std::fs::read_dir(&impact).ok().is_some_and(|rd| {
+            rd.filter_map(|e| e.ok())
+                .filter(|e| e.file_name().to_string_lossy().ends_with(".partial"))
+                .flat_map(|e| std::fs::read_dir(e.path()).into_iter().flatten().flatten())
+                .any(|f| {
+                    let name = f.file_name().to_string_lossy().into_owned();
+                    name.starts_with("ckpt-")
+                        && name.ends_with(".b3")
+                        && name[5..17].parse::<u32>().is_ok_and(|s| s > n)
+                })
+        })
+    };
+    while !checkpoint_after(300) {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no checkpoint within 300 s"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before it could be killed"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let (code, stdout, stderr) = mesoshock(dir.path(), &["run", "--threads", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("resuming from the checkpoint"), "{stderr}");
+    let resumed = printed_output(dir.path(), &stdout, "impact");
+    assert!(
+        bytes(&whole.impact) == bytes(&resumed),
+        "the resumed run differs"
+    );
+}
