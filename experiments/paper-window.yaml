@@ -13,10 +13,10 @@
 # paper's 10 D relaxation zone); the rest of the box never needs to exist.
 #
 # The solver settings are those of experiments/paper.yaml (h = 1.3 d, the centred
-# energy split); experiments/paper-window-settings.yaml runs the seed's (h = d, the
-# star split), and experiments/window-resolution.yaml sweeps 5, 7.5 and 10 per D and
-# both schemes. `mesoshock run experiments/paper-window.yaml --dry-run` prints the cost
-# beside the full box's.
+# energy split); experiments/window-resolution.yaml runs this file at 5, 8 and 10 per
+# D with these settings, the seed's (h = d, the star split) and the Monaghan baseline.
+# `mesoshock run experiments/paper-window.yaml --dry-run` prints the cost beside the
+# full box's.
 geometry:
   dims: 3
   diameter: 1.0e-6

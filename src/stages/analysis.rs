@@ -275,9 +275,11 @@ pub fn relaxation_length(
         Some(&b) => x[b] + (limit - slip(b)) / (slip(above) - slip(b)) * (x[above] - x[b]),
         None => x[above],
     };
+    // Where no finite bin lies behind the first one above the limit, the zone reaches
+    // back past what the profiles hold (the contact, or a window's piston).
     ZoneLength {
         length: front - crossing,
-        at_least: k == 0,
+        at_least: below.is_none(),
     }
 }
 
@@ -1162,7 +1164,11 @@ impl Stage for AnalysisStage {
         //    it was 0).
         // 8: the inclusions' integrity behind and ahead of the front at every
         //    snapshot (metal share of metal neighbours, isolated metal, fragments).
-        8
+        // 9: a relaxation length is a lower bound when no bin with both phases lies
+        //    behind its first bin above the threshold (it was: when that bin was the
+        //    first looked at), and a window scene's particles not in the window at a
+        //    snapshot are left out of every measure.
+        9
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");
