@@ -9,8 +9,10 @@
 # 200 um of suspension (the paper's 150 um would run out 45 ns after the contact, when
 # the front has crossed 150 um of it at about 3.3 km/s). Only the window holds
 # particles: 4 um of the water, already in its wall-shock state, 2 um of unshocked
-# suspension ahead of the front, and up to 20 um of material behind it (twice the
-# paper's 10 D relaxation zone); the rest of the box never needs to exist.
+# suspension ahead of the front, and up to 40 um of material behind it (four times the
+# paper's 10 D relaxation zone: the piston first cuts about 17 ns after the contact, and
+# a cut through the disordered 3D material behind the zone disturbs it, docs/window.md);
+# the rest of the box never needs to exist.
 #
 # The solver settings are those of experiments/paper.yaml (h = 1.3 d, the centred
 # energy split); experiments/window-resolution.yaml runs this file at 5, 8 and 10 per
@@ -31,7 +33,7 @@ geometry:
   window:
     fluid: 4.0e-6
     ahead: 2.0e-6
-    behind: 20.0e-6
+    behind: 40.0e-6
 relax:
   p0: 0.0
 impact:

@@ -143,8 +143,12 @@ impl Beyond {
 #[derive(Clone, Copy, Debug)]
 struct Layer {
     p: f64,
-    /// The pressure the piston answers: each particle's weighted by its pair with its
-    /// own image, so the particles nearest the wall, whose images it moves, set it.
+    /// The pressure the piston answers: the mean over the first layer next to it, whose
+    /// images it moves. Over the whole reach, the wall would move before the layer next
+    /// to it is shocked (a rarefaction of 7 % of a reshock's jump in 1D); weighted by
+    /// each particle's pair with its own image, one particle that came close to the
+    /// wall in a disordered 3D layer would set it alone (a particle then reached the
+    /// wall in the paper's window).
     drive: f64,
     u: f64,
     z: f64,
@@ -165,8 +169,6 @@ pub struct Window<const D: usize> {
     v0: f64,
     /// Width over which the piston takes the mean state next to it, m.
     reach: f64,
-    /// h over the particle size.
-    smoothing: f64,
     /// The piston: position (m) and the velocity it moves at this step (m/s).
     pub piston: (f64, f64),
     /// The first lattice layer not yet in the window.
@@ -211,7 +213,6 @@ impl<const D: usize> Window<D> {
             layers,
             v0,
             reach: WendlandC2::<D>::support(smoothing * spacing),
-            smoothing,
             piston: (f64::NAN, 0.0),
             beyond: Beyond::Acoustic {
                 p: 0.0,
@@ -324,6 +325,7 @@ impl<const D: usize> Window<D> {
             changed |= self.let_in(state, front + self.params.ahead)?;
             changed |= self.let_out(state, front)?;
         }
+        changed |= self.let_through(state);
         if let Some(layer) = self.layer_at_piston(&state.particles)? {
             self.piston.1 = self
                 .beyond
@@ -398,9 +400,9 @@ impl<const D: usize> Window<D> {
         // The piston goes halfway between the last layer below the cut and the first
         // above it (each the mean x of the particles within a layer's width of the
         // cut, that width as compressed there), so the images of the first kept layer
-        // stand where the removed one was. What lies below a quarter of a layer above
-        // it leaves: in a disordered layer a particle may stand below the halfway
-        // plane, and none may stand at the wall.
+        // stand where the removed one was. What lies less than 0.3 of a layer above it
+        // leaves: in a disordered layer a particle may stand below the halfway plane,
+        // and none may stand at the wall.
         let area = self.spacing.powi(D as i32 - 1);
         let near: Vec<usize> = (0..p.len())
             .filter(|&i| (p.x[i][0] - cut).abs() < self.reach)
@@ -425,18 +427,8 @@ impl<const D: usize> Window<D> {
             (Some(a), Some(b)) => 0.5 * (a + b),
             _ => cut - 0.5 * gap,
         };
-        let keep: Vec<bool> = p.x.iter().map(|x| x[0] >= piston + 0.25 * gap).collect();
-        for i in (0..p.len()).filter(|&i| !keep[i]) {
-            self.books.left[0] += p.m[i];
-            self.books.left[1] += p.m[i] * p.v[i][0];
-            self.books.left[2] += p.m[i] * p.e_tot[i];
-        }
-        retain(p, &keep);
-        let mut k = 0;
-        self.ids.retain(|_| {
-            k += 1;
-            keep[k - 1]
-        });
+        let keep: Vec<bool> = p.x.iter().map(|x| x[0] >= piston + 0.3 * gap).collect();
+        self.remove(p, &keep);
         self.piston.0 = piston;
         // What lies beyond the piston now is the material it cut, continued at its
         // state: on its own Hugoniot where it is one material, else acoustically.
@@ -464,6 +456,37 @@ impl<const D: usize> Window<D> {
         Ok(true)
     }
 
+    /// The particles that have come within a tenth of a layer of the piston leave
+    /// through it, as at an outflow: a mirror image pushes a particle back less the
+    /// closer it comes (the kernel's gradient vanishes at zero distance), so one that
+    /// outruns the wall would otherwise reach it and stop the run.
+    fn let_through(&mut self, state: &mut State<D>) -> bool {
+        let p = &mut state.particles;
+        let area = self.spacing.powi(D as i32 - 1);
+        let close = |i: usize| p.x[i][0] - self.piston.0 < 0.1 * p.m[i] / (p.rho[i] * area);
+        if !(0..p.len()).any(close) {
+            return false;
+        }
+        let keep: Vec<bool> = (0..p.len()).map(|i| !close(i)).collect();
+        self.remove(p, &keep);
+        true
+    }
+
+    /// Remove the particles whose flag is not set, booking what they carry.
+    fn remove(&mut self, p: &mut Particles<D>, keep: &[bool]) {
+        for i in (0..p.len()).filter(|&i| !keep[i]) {
+            self.books.left[0] += p.m[i];
+            self.books.left[1] += p.m[i] * p.v[i][0];
+            self.books.left[2] += p.m[i] * p.e_tot[i];
+        }
+        retain(p, keep);
+        let mut k = 0;
+        self.ids.retain(|_| {
+            k += 1;
+            keep[k - 1]
+        });
+    }
+
     /// The mean state of the particles within the kernel's reach of the piston (None
     /// when there are none).
     fn layer_at_piston(&self, p: &Particles<D>) -> Result<Option<Layer>, String> {
@@ -471,6 +494,19 @@ impl<const D: usize> Window<D> {
         let (mut volume, mut mass, mut pv, mut momentum, mut compliance, mut energy) =
             (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         let mut ids = [false; 2];
+        // The first layer: the particles within one layer's width (as compressed there)
+        // of the piston, whose images it moves.
+        let area = self.spacing.powi(D as i32 - 1);
+        let (gaps, count) = (0..p.len())
+            .filter(|&i| p.x[i][0] < self.piston.0 + self.reach)
+            .fold((0.0, 0usize), |(g, n), i| {
+                (g + p.m[i] / (p.rho[i] * area), n + 1)
+            });
+        let first_layer = if count > 0 {
+            gaps / count as f64
+        } else {
+            self.spacing
+        };
         let (mut weights, mut weighted_p) = (0.0, 0.0);
         for i in 0..p.len() {
             if p.x[i][0] >= self.piston.0 + self.reach {
@@ -493,10 +529,10 @@ impl<const D: usize> Window<D> {
             momentum += p.m[i] * p.v[i][0];
             compliance += v / (p.rho[i] * s.c * s.c);
             // The weight of the particle's pair with its own image.
-            let h = self.smoothing * v.powf(1.0 / D as f64);
-            let w = v * WendlandC2::<D>::w(2.0 * (p.x[i][0] - self.piston.0).abs(), h);
-            weights += w;
-            weighted_p += w * s.p;
+            if p.x[i][0] - self.piston.0 < first_layer {
+                weights += v;
+                weighted_p += v * s.p;
+            }
         }
         if mass == 0.0 {
             return Ok(None);
