@@ -403,18 +403,10 @@ impl<const D: usize> Window<D> {
         // stand where the removed one was. What lies less than 0.3 of a layer above it
         // leaves: in a disordered layer a particle may stand below the halfway plane,
         // and none may stand at the wall.
-        let area = self.spacing.powi(D as i32 - 1);
         let near: Vec<usize> = (0..p.len())
             .filter(|&i| (p.x[i][0] - cut).abs() < self.reach)
             .collect();
-        let gap = if near.is_empty() {
-            self.spacing
-        } else {
-            near.iter()
-                .map(|&i| p.m[i] / (p.rho[i] * area))
-                .sum::<f64>()
-                / near.len() as f64
-        };
+        let gap = self.mean_layer_width(p, near.iter().copied());
         let mean_x = |above: bool| {
             let xs: Vec<f64> = near
                 .iter()
@@ -462,14 +454,30 @@ impl<const D: usize> Window<D> {
     /// outruns the wall would otherwise reach it and stop the run.
     fn let_through(&mut self, state: &mut State<D>) -> bool {
         let p = &mut state.particles;
-        let area = self.spacing.powi(D as i32 - 1);
-        let close = |i: usize| p.x[i][0] - self.piston.0 < 0.1 * p.m[i] / (p.rho[i] * area);
+        let close = |i: usize| p.x[i][0] - self.piston.0 < 0.1 * self.layer_width(p, i);
         if !(0..p.len()).any(close) {
             return false;
         }
         let keep: Vec<bool> = (0..p.len()).map(|i| !close(i)).collect();
         self.remove(p, &keep);
         true
+    }
+
+    /// The width along x of particle i's lattice layer, as compressed where it is, m.
+    fn layer_width(&self, p: &Particles<D>, i: usize) -> f64 {
+        p.m[i] / (p.rho[i] * self.spacing.powi(D as i32 - 1))
+    }
+
+    /// The mean layer width of `particles`, or the lattice spacing when there are none.
+    fn mean_layer_width(&self, p: &Particles<D>, particles: impl Iterator<Item = usize>) -> f64 {
+        let (sum, count) = particles.fold((0.0, 0usize), |(s, n), i| {
+            (s + self.layer_width(p, i), n + 1)
+        });
+        if count > 0 {
+            sum / count as f64
+        } else {
+            self.spacing
+        }
     }
 
     /// Remove the particles whose flag is not set, booking what they carry.
@@ -496,17 +504,10 @@ impl<const D: usize> Window<D> {
         let mut ids = [false; 2];
         // The first layer: the particles within one layer's width (as compressed there)
         // of the piston, whose images it moves.
-        let area = self.spacing.powi(D as i32 - 1);
-        let (gaps, count) = (0..p.len())
-            .filter(|&i| p.x[i][0] < self.piston.0 + self.reach)
-            .fold((0.0, 0usize), |(g, n), i| {
-                (g + p.m[i] / (p.rho[i] * area), n + 1)
-            });
-        let first_layer = if count > 0 {
-            gaps / count as f64
-        } else {
-            self.spacing
-        };
+        let first_layer = self.mean_layer_width(
+            p,
+            (0..p.len()).filter(|&i| p.x[i][0] < self.piston.0 + self.reach),
+        );
         let (mut weights, mut weighted_p) = (0.0, 0.0);
         for i in 0..p.len() {
             if p.x[i][0] >= self.piston.0 + self.reach {
