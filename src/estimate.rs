@@ -2,7 +2,7 @@
 //! (the lattice exactly as the geometry stage builds it), memory and disk from the
 //! measured bytes per particle, the number of steps from the time-step rule with
 //! signal speeds calibrated on measured runs, and the wall time from the measured
-//! throughput (README, "Benchmark"). So a user learns that a scene takes weeks on this
+//! throughput (docs/benchmarks.md). So a user learns that a scene takes weeks on this
 //! machine before starting it, not after. The constants are measurements on the 2-core
 //! development machine (2026-12); each says where it comes from.
 

@@ -36,7 +36,7 @@ const FORMS: [MonaghanForm; 2] = [MonaghanForm::Volume, MonaghanForm::Standard];
 
 /// Water at 2000 m/s onto the fixed wall, 400 particles (tests/exact_wall.rs's scene):
 /// exact P = 12.32 GPa, rho = 1480.8 kg/m3, wall-frame shock speed 4160 m/s
-/// (shared/method.md, validation step 2). Both weightings, and contact SPH on the same
+/// (docs/validation.md; the method's validation step 2). Both weightings, and contact SPH on the same
 /// particles for reference, each within 1 %, the bar contact SPH's own test sets.
 /// Where that comes from: a conservative scheme's steady plateau satisfies the
 /// Rankine-Hugoniot conditions whatever its dissipation, as long as the density it

@@ -1,4 +1,4 @@
-//! Conservation (shared/method.md, validation step 1, and the crate invariant in
+//! Conservation (docs/validation.md; the method's validation step 1, and the crate invariant in
 //! src/lib.rs): mass is constant per particle; momentum and total energy are exchanged
 //! pairwise, so they change only by the impulse and work the walls report; a uniform
 //! state at rest stays at rest; a periodic box conserves both to round-off and keeps
@@ -70,7 +70,7 @@ fn mass_is_exact() {
 /// the piston did matches P U t with P = rho0 (c0 + s U) U = 1.73 GPa, the exact
 /// Rankine-Hugoniot pressure (physics::hugoniot): the steady shocked state is reached
 /// by the first particle at once (a particle and its mirror image solve to u* = U and
-/// P* = P exactly, method.md "Walls"), so what remains is the start-up of the first
+/// P* = P exactly, docs/method.md, "Walls and periodic axes"), so what remains is the start-up of the first
 /// layers, a fraction ~ (a few spacings) / (shock run, ~50 spacings) of the work; 2 %
 /// bounds that. Checked in 1D; the 3D ratios are printed only (tests/exact_wall.rs
 /// documents the known 3D column shortfall; the 40-node 3D column is also short

@@ -1,4 +1,4 @@
-//! Planar impacts against exact Hugoniot states (shared/method.md validation steps 2-3):
+//! Planar impacts against exact Hugoniot states (docs/validation.md; the method's validation step 2-3):
 //! water and gold onto a rigid wall, water onto gold, in 1D and as a 3D lattice column.
 
 mod common;

@@ -297,7 +297,7 @@ fn compression_past_the_hugoniot_singularity_is_named() {
 
 /// Gold particle 1450 at rho/rho0 = 1.9 with e = 0: in the seed's Mie-Grueneisen form
 /// c^2 turns negative there (at e = 0 already from 1.756, src/physics/eos). The error
-/// carries c^2, which must match method.md's closed form
+/// carries c^2, which must match the closed form of docs/method.md, "Equations of state"
 /// c^2 = dP_H/drho + gamma (e - e_H) - gamma rho de_H/drho + gamma P / rho, evaluated
 /// here independently (to 1e-12 relative: a handful of roundings of O(1) terms).
 #[test]
@@ -321,7 +321,7 @@ fn imaginary_sound_speed_is_named() {
         panic!("wrong failure {:?}", err.failure);
     };
     assert_eq!((r, e), (rho, 0.0));
-    // method.md, "Equation of state", at e = 0.
+    // docs/method.md, "Equations of state", at e = 0.
     let x = 1.0 - rho0 / rho;
     let p_h = rho0 * c0 * c0 * x / (1.0 - s * x).powi(2);
     let e_h = 0.5 * p_h * (1.0 / rho0 - 1.0 / rho);
@@ -329,7 +329,7 @@ fn imaginary_sound_speed_is_named() {
     let dp_h = rho0 * c0 * c0 * (1.0 + s * x) / (1.0 - s * x).powi(3) * rho0 / (rho * rho);
     let de_h = dp_h * (1.0 / rho0 - 1.0 / rho) / 2.0 + p_h / (2.0 * rho * rho);
     let c2 = dp_h + gamma * (0.0 - e_h) - gamma * rho * de_h + gamma * p / rho;
-    println!("gold at 1.9 rho0, e = 0: c^2 = {c_squared:.6e} m2/s2 (method.md form {c2:.6e})");
+    println!("gold at 1.9 rho0, e = 0: c^2 = {c_squared:.6e} m2/s2 (docs/method.md form {c2:.6e})");
     assert!(c2 < 0.0 && c_squared < 0.0);
     assert!(rel(c_squared, c2) < 1e-12, "{c_squared} vs {c2}");
     check_location(

@@ -1,4 +1,4 @@
-//! Ideal-gas problems with exact solutions (shared/method.md validation step 4): Sod's
+//! Ideal-gas problems with exact solutions (docs/validation.md; the method's validation step 4): Sod's
 //! shock tube (gamma 1.4) and the planar Noh problem (gamma 5/3). The L1 errors of
 //! density, velocity and pressure must fall with every doubling of resolution; the
 //! observed orders are printed. Expected: about 1 for Sod's smooth parts and below 1

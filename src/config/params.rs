@@ -166,9 +166,10 @@ pub struct GeometryParams {
 /// The window that follows the transmitted shock through the suspension. It starts at
 /// the moment the wall shock reaches the suspension, with the last `fluid` metres of
 /// the water column already in its wall-shock state (at rest, compressed along x) and
-/// `ahead` metres of unshocked suspension. Behind, a piston that moves with the mean
-/// velocity of the material next to it lets waves out; it advances as the material
-/// more than `behind` metres behind the front is removed. Ahead, undisturbed
+/// `ahead` metres of unshocked suspension. Behind, a piston that moves as the medium
+/// beyond it would under the pressure of the layer next to it lets waves out; it
+/// advances as the material more than `behind` metres behind the front is removed
+/// (docs/window.md). Ahead, undisturbed
 /// suspension enters, layer by layer of the virtual lattice, so that `ahead` metres of
 /// it always lie in front of the shock.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,4 +1,4 @@
-//! The artifact cache on disk (design.md, "Cache"): root/<stage>/<key>/ holds the
+//! The artifact cache on disk (docs/cache.md): root/<stage>/<key>/ holds the
 //! output and manifest.json; root/<stage>/<key>.partial/ is the unfinished folder a
 //! run works in (checkpoints included) and publishes by one rename; <key>.lock guards
 //! it. Reading an artifact re-hashes its output against the manifest, so a truncated

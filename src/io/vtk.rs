@@ -1,4 +1,4 @@
-//! VTK XML files for ParaView (design.md, "NetCDF": particle snapshots also export to
+//! VTK XML files for ParaView (docs/guide.md, "Outputs": particle snapshots also export to
 //! VTK): a particle set as an UnstructuredGrid `.vtu` with one VTK_VERTEX cell per
 //! particle, so every filter that wants cells (Threshold, Glyph, Clip) works on the
 //! points as they are, and a `.pvd` collection that lists such files with their times,

@@ -109,7 +109,7 @@ pub fn impedance_match(
 mod tests {
     use super::*;
 
-    /// The numbers of shared/method.md, validation step 2.
+    /// The method's validation numbers, step 2 (docs/validation.md).
     #[test]
     fn water_at_2000_on_wall() {
         let (s, speed) = wall_reflection(&Material::water(), 2000.0).unwrap();

@@ -1,9 +1,9 @@
 //! Wendland C2 kernel in the convention of Dehnen & Aly (MNRAS 425 (2012) 1068),
-//! shared/method.md "Kernel": support radius H = alpha_D h with h the pair smoothing
+//! docs/method.md, "Kernel and smoothing length": support radius H = alpha_D h with h the pair smoothing
 //! length, q = r / H, W = C_D / H^D (1 - q)^4 (1 + 4 q) for q < 1.
 //!
 //! The seed prints q = alpha r / h and a 1 / (15 h^3) prefactor; those are read as
-//! typesetting slips (method.md): with q = r / (alpha h) a simple cubic lattice sees its
+//! typesetting slips (docs/method.md): with q = r / (alpha h) a simple cubic lattice sees its
 //! full 3x3x3 block and the consistency sum is 0.964 (see the tests).
 
 use std::f64::consts::PI;
@@ -100,7 +100,7 @@ mod tests {
     }
 
     /// Simple cubic lattice, spacing 1, h = 1: the full 3x3x3 block (26 neighbours) and
-    /// -(1/3) sum_j V_j r W' = 0.964 (method.md; 1 would be exact consistency).
+    /// -(1/3) sum_j V_j r W' = 0.964 (docs/method.md; 1 would be exact consistency).
     #[test]
     fn simple_cubic_lattice_sees_26_neighbours_and_sum_0_964() {
         let mut count = 0;

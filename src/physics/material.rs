@@ -1,5 +1,5 @@
 //! Materials as data: a name and an equation of state. The paper's Table 1 (water and
-//! gold, shared/paper.txt section 2.3) are named presets; any other material is built
+//! gold, the paper, section 2.3) are named presets; any other material is built
 //! from its parameters.
 
 use super::eos::{Eos, GruneisenForm, IdealGas, MieGruneisen};

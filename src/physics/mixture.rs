@@ -891,7 +891,7 @@ mod tests {
         assert!(rel(t.reflected_speed, -(1.0 / rho1) * ((p - p1) / dv).sqrt()) < 1e-9);
     }
 
-    /// The numbers the analysis prints for the run of shared/method.md: gold in water,
+    /// The numbers the analysis prints for the method's reference run: gold in water,
     /// phi = 0.3, v0 = 2000 m/s, P0 = 0.
     #[test]
     fn gold_water_phi_0_3_at_2000() {

@@ -1,4 +1,4 @@
-//! Rigid walls by mirror ghosts (shared/method.md, "Walls and boundaries"): every
+//! Rigid walls by mirror ghosts (docs/method.md, "Walls and periodic axes"): every
 //! particle within one support of a wall gets an image at the mirrored position with
 //! normal velocity 2 U_w - u_n and everything else copied. A particle and its own image
 //! then solve to u* = U_w and the piston pressure exactly. Ghosts are neighbours, never

@@ -1,4 +1,4 @@
-//! Particles on a Cartesian lattice (design.md, "The scene"): one particle per node,
+//! Particles on a Cartesian lattice (docs/method.md, "The scene"): one particle per node,
 //! nodes at half a spacing from the box faces, so the first layer sits half a spacing
 //! from a wall. Every particle has the same volume (spacing^D), so masses follow the
 //! density: the 19.3 : 1 gold/water jump is carried by mass, not by particle count.

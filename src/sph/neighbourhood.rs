@@ -849,7 +849,7 @@ impl<const D: usize> Neighbourhood<D> {
             });
     }
 
-    /// Corrected gradients of pressure and velocity (method.md, "Second order"):
+    /// Corrected gradients of pressure and velocity (docs/method.md, "Second order"):
     /// grad f_i = M_i^-1 sum_j V_j (f_j - f_i) grad_i W_ij with
     /// M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij. Ghosts take their source's gradient,
     /// mirrored. A point whose M is singular gets zero gradients (first order).

@@ -1,6 +1,6 @@
 //! Time integration: SSP-RK2 (Heun, the default) or forward Euler with the Pade
 //! density update rho_new = rho (2 - eps) / (2 + eps), eps = -dt (drho/dt) / rho
-//! (shared/method.md, "Time integration"). The solver owns the scratch (neighbourhood,
+//! (docs/method.md, "Time integration"). The solver owns the scratch (neighbourhood,
 //! rates, the saved stage state); the caller owns the [`State`], which is all a
 //! checkpoint needs, so a resumed run repeats an uninterrupted one bit for bit.
 

@@ -1,4 +1,4 @@
-//! The adaptive time step (shared/method.md, "Time integration"): the signal-speed
+//! The adaptive time step (docs/method.md, "Time integration"): the signal-speed
 //! (CFL) limit dt = C min_i d_i / max_j (A_i + B_i |u*_ij - u_i|), no pair closing more
 //! than a quarter of its distance, and no density changing by more than 5 % per step.
 //! Each limit carries the particle that set it, for the collapse diagnostic.

@@ -15,7 +15,8 @@ use crate::config::PipelineConfig;
 use crate::config::experiment::{Experiment, Stability, plain};
 use crate::engine::stage::Breakdown;
 use crate::io::nc::global_attributes;
-use crate::stages::{scene, slab::SlabExact, waves::Waves};
+use crate::stages::exact::{slab::SlabExact, waves::Waves};
+use crate::stages::scene;
 use std::path::{Path, PathBuf};
 
 mod chart;

@@ -1,4 +1,4 @@
-//! Geometry (design.md, "The scene"): the Cartesian lattice over -L_f < x < L_fM with
+//! Geometry (docs/method.md, "The scene"): the Cartesian lattice over -L_f < x < L_fM with
 //! D / n spacing, periodic cross-section, and non-overlapping inclusions of diameter D
 //! placed by seeded random sequential addition in the suspension 0 < x < L_fM; a node
 //! inside an inclusion is metal, else fluid. Inclusions are layers in 1D, cylinders in

@@ -16,21 +16,15 @@ macro_rules! in_dimension {
 
 pub mod analysis;
 pub mod average;
-pub mod column;
+pub mod exact;
 pub mod geometry;
 pub mod impact;
 pub mod inclusions;
-pub mod integrity;
-pub mod layers;
-pub mod profile_error;
 pub mod progress;
 pub mod registry;
 pub mod relax;
 pub mod scene;
 pub mod series;
-pub mod slab;
-pub mod tube;
-pub mod waves;
 pub mod window;
 
 /// The global attributes every stage output carries: program, stage, key, parameters

@@ -1,5 +1,5 @@
 //! Mie-Grueneisen equation of state with a linear Hugoniot Us = c0 + s Up as reference
-//! (shared/method.md, "Equation of state"; the seed paper, section 2.3):
+//! (docs/method.md, "Equations of state"; the seed paper, section 2.3):
 //!
 //! x = 1 - rho0/rho, P_H = rho0 c0^2 x / (1 - s x)^2, e_H = P_H (1/rho0 - 1/rho) / 2,
 //! P = P_H + G (e - e_H), with G = gamma rho (the seed's form) or gamma rho0.

@@ -1,5 +1,5 @@
 //! The acoustic (linearised) Riemann solution with impedances Z = rho c
-//! (shared/method.md, "Pair Riemann solver", B = 0 case).
+//! (docs/method.md, "The pair Riemann solver", B = 0 case).
 
 use super::{Contact, PairSolver, RiemannSide};
 

@@ -1,5 +1,5 @@
 //! Dukowicz's two-shock Riemann solver in closed form (J. K. Dukowicz, J. Comput. Phys.
-//! 61 (1985) 119; shared/method.md, "Pair Riemann solver").
+//! 61 (1985) 119; docs/method.md, "The pair Riemann solver").
 //!
 //! Each side is a shock with mass flux rho (A + B |u* - u|). Completing the square gives
 //! one monotone curve per side with a vertex:
@@ -239,7 +239,7 @@ mod tests {
         RiemannSide { u: -c.u, ..*c }
     }
 
-    /// Test vector of shared/method.md: the Hugoniot intersection of water at 1000 m/s on gold.
+    /// The method's test vector (docs/validation.md): the Hugoniot intersection of water at 1000 m/s on gold.
     #[test]
     fn water_onto_gold_matches_hugoniot_intersection() {
         let c = Dukowicz.solve(&water(1000.0, 0.0), &gold(0.0));

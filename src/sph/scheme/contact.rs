@@ -1,5 +1,5 @@
 //! Contact SPH (Parshikov & Medin, J. Comput. Phys. 180 (2002) 358; the seed paper,
-//! equations 4-6; shared/method.md "Pair equations"): every pair exchanges momentum and
+//! equations 4-6; docs/method.md, "Pair equations"): every pair exchanges momentum and
 //! energy through the solution (u*, P*) of a 1D Riemann problem along its axis:
 //!
 //!   drho_i/dt = -2 rho_i sum_j V_j (u_i - u*) W'

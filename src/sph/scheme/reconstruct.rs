@@ -1,4 +1,4 @@
-//! Second-order reconstruction to the contact point (shared/method.md, "Second order"):
+//! Second-order reconstruction to the contact point (docs/method.md, "Second order"):
 //! each side's slope along the pair axis, limited against the pair slope.
 
 /// Slope limiter.

@@ -37,12 +37,12 @@
 //! slab and not at the fluid behind the contact.
 
 use super::column::ColumnExact;
-use super::scene;
 use super::waves::Waves;
 use crate::config::PipelineConfig;
 use crate::physics::exact_riemann::GasState;
 use crate::physics::hugoniot::ShockState;
 use crate::physics::mixture::{shock_at_velocity, shock_from_state};
+use crate::stages::scene;
 
 /// The exact solution of a slab scene, before and after the wall shock reaches the
 /// metal, until a shock meets a wall.

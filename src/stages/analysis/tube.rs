@@ -13,36 +13,15 @@
 //! clear of the wave edges and the contact, which a particle method smears over a few
 //! particles.
 
-use super::analysis::{Comparison, Findings, SnapshotResult, Units, front_position, plateau};
+use super::findings::{Comparison, Findings, SnapshotResult, Units};
+use super::fronts::front_position;
+use super::plateaus::plateau;
 use super::profile_error::l1_errors;
-use super::scene;
 use crate::config::{AnalysisParams, PipelineConfig};
 use crate::io::profiles::ProfileSet;
-use crate::physics::eos::Eos;
-use crate::physics::exact_riemann::{GasState, IdealGasRiemann};
 use crate::sph::particles::State;
-
-/// The exact Riemann problem of configuration `c`'s shock tube.
-pub fn exact(c: &PipelineConfig) -> Result<IdealGasRiemann, String> {
-    let fluid = &scene::materials(c)?.0[0];
-    let Eos::IdealGas(gas) = fluid.eos else {
-        return Err(format!(
-            "a shock tube needs an ideal-gas fluid; '{}' is not one",
-            fluid.name
-        ));
-    };
-    let initial = c
-        .geometry
-        .initial
-        .as_ref()
-        .ok_or("a shock tube needs geometry.initial")?;
-    let at_rest = |rho, p| GasState { rho, u: 0.0, p };
-    IdealGasRiemann::solve(
-        gas.gamma,
-        at_rest(initial.fluid.rho, initial.fluid.p),
-        at_rest(initial.suspension.rho, initial.suspension.p),
-    )
-}
+use crate::stages::exact::tube::exact;
+use crate::stages::scene;
 
 /// The analysis of a shock tube: profiles `set`, particle snapshots via `snapshot`.
 pub fn findings<const D: usize>(

@@ -4,10 +4,10 @@
 //! first reach the zone behind the front. The impact places event-aligned snapshots
 //! with it; the analysis prints it beside what was simulated and flags later results.
 
-use super::scene;
 use crate::config::PipelineConfig;
 use crate::physics::hugoniot::wall_reflection;
 use crate::physics::mixture;
+use crate::stages::scene;
 
 /// The analytic wave pattern of one configuration (P0 = 0, both materials at their
 /// reference state before the impact).

@@ -1,0 +1,162 @@
+//! Analysis: what the run says about the physics, each number beside its analytic
+//! value. From the section-averaged profiles: the shock front at every snapshot (where
+//! the mixture velocity crosses halfway between the states ahead and behind) and its
+//! speed in the fluid and in the suspension; the post-shock plateau in the fluid
+//! against its Hugoniot and in the suspension against the equilibrium-mixture
+//! Hugoniot; the relaxation length (how far behind the front |u_f - u_M| still exceeds
+//! each threshold times v0, in D); the metal volume fraction ahead of and behind the
+//! front (unchanged but for each phase's own compression means no compaction). From
+//! the particles: the aspect ratio and integrity of the inclusions behind and ahead of
+//! the front. Every snapshot that waves reflected from a wall may already have reached
+//! is flagged ([`crate::stages::exact::waves`]), and the headline results come from the
+//! last unflagged one.
+//!
+//! The exact validation scenes (experiments/validation/) reuse the same comparison
+//! table: a solid slab (phi = 1) is the suspension case with the metal alone, and has
+//! no relaxation zone or inclusions; it, a fluid column (phi = 0, [`column`]) and a
+//! shock tube ([`tube`]) have exact whole-box solutions ([`crate::stages::exact`]),
+//! against which the particles' L1 errors are reported too ([`profile_error`]).
+//!
+//! The rooms: [`findings`] holds the types every scene's findings share; [`fronts`],
+//! [`zones`], [`plateaus`], [`speeds`] and [`shapes`] measure; [`suspension`],
+//! [`column`] and [`tube`] are the scenes' findings; [`output`] writes and prints them.
+
+pub mod column;
+pub mod findings;
+pub mod fronts;
+pub mod integrity;
+pub mod layers;
+pub mod output;
+pub mod plateaus;
+pub mod profile_error;
+pub mod shapes;
+pub mod speeds;
+pub mod suspension;
+pub mod tube;
+pub mod zones;
+
+pub use findings::{Comparison, Findings, SnapshotResult, Units};
+pub use fronts::front_position;
+pub use plateaus::oscillation;
+pub use zones::{ZoneLength, ZoneSpread, relaxation_length, zone_spread};
+
+use super::scene::{self, SceneKind};
+use super::window;
+use crate::config::{AnalysisParams, PipelineConfig};
+use crate::engine::stage::{Stage, StageContext};
+use crate::io::nc::{dimension_lengths, read_column, read_number};
+use crate::io::netcdf::{read_snapshot, read_state};
+use crate::io::profiles::{read_profiles, read_series};
+use crate::io::schema;
+use crate::sph::Vector;
+use crate::sph::particles::State;
+
+/// The analysis stage.
+pub struct AnalysisStage {
+    /// Its parameters.
+    pub params: AnalysisParams,
+    /// The whole configuration (scene, materials, v0 for the analytic values).
+    pub config: PipelineConfig,
+}
+
+impl AnalysisStage {
+    fn run_dim<const D: usize>(&self, ctx: &StageContext) -> Result<(), String> {
+        let [average, impact, geometry] = &ctx.inputs[..] else {
+            return Err("analysis reads average, impact and geometry".into());
+        };
+        let set = read_profiles(average)?;
+        let dense = read_series(average)?;
+        let c = &self.config;
+        // A window's particle axis holds every particle that was ever in it: the
+        // lattice layers from its first to the last that entered.
+        let initial: State<D> = if c.geometry.is_window() {
+            let [n] = dimension_lengths(impact, ["particle"])?;
+            let materials = scene::materials(c)?;
+            State::new(window::everyone(
+                &c.geometry,
+                [&materials.0[0], &materials.0[1]],
+                n,
+            )?)
+        } else {
+            read_state(geometry)?
+        };
+        let centres: Vec<Vector<D>> = read_column(geometry, schema::INCLUSION_CENTRES.name)?
+            .chunks_exact(D)
+            .map(Vector::<D>::from_column_slice)
+            .collect();
+        let phi = read_number(geometry, "phi_realised")?;
+        let snapshot = |k| read_snapshot::<D>(impact, k);
+        let f = match SceneKind::of(c) {
+            SceneKind::Suspension | SceneKind::Slab => {
+                let particles = suspension::Particles {
+                    snapshot,
+                    initial: &initial,
+                    centres: &centres,
+                };
+                suspension::findings(c, &self.params, &set, &dense, particles, phi)?
+            }
+            SceneKind::Column => column::findings(c, &self.params, &set, snapshot)?,
+            SceneKind::ShockTube => tube::findings(c, &self.params, &set, snapshot)?,
+        };
+        let spreads = zones::zone_spreads(&f, self.params.thresholds.len());
+        output::report(&f, &self.params.thresholds, &spreads);
+        self.write(ctx, &f, &spreads)
+    }
+}
+
+impl Stage for AnalysisStage {
+    fn name(&self) -> &str {
+        "analysis"
+    }
+    fn version(&self) -> u32 {
+        // 2: the fluid plateau falls back on the dense time series.
+        // 3: a snapshot is flagged when a reflected wave may have reached any point
+        //    between the contact and the front (the plateau is sampled back to the
+        //    contact), not only the zone.
+        // 4: a slab writes the L1 errors of its reference snapshot against its exact
+        //    whole-box solution (stages::slab).
+        // 5: the fluid's pressure oscillation behind the wall shock
+        //    (fluid_pressure_oscillation) in suspensions, slabs and columns; the
+        //    reflection bound leaves out a phase at the other phase's shock pressure
+        //    where that is beyond its EOS (it used to fail the analysis).
+        // 6: the plateau behind the zone checked against conservation: its pressure from
+        //    the measured jump, in a slab its density from the layers' spacing; each
+        //    phase's pressure behind the zone in a suspension; results
+        //    are flagged from the first record whose wave's leading edge reaches the
+        //    right wall (right_wall_reached_time), not only from the Hugoniots' time.
+        // 7: the relaxation length's threshold crossing is interpolated between bins
+        //    (it was the last bin above the threshold, rounded to the bin width); its
+        //    mean and sd over the clean snapshots that see the whole zone; a snapshot
+        //    whose front has not yet passed contact + margin measures no length (NaN,
+        //    it was 0).
+        // 8: the inclusions' integrity behind and ahead of the front at every
+        //    snapshot (metal share of metal neighbours, isolated metal, fragments).
+        // 9: a relaxation length is a lower bound when no bin with both phases lies
+        //    behind its first bin above the threshold (it was: when that bin was the
+        //    first looked at), and a window scene's particles not in the window at a
+        //    snapshot are left out of every measure.
+        9
+    }
+    fn params(&self) -> serde_yaml::Value {
+        let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");
+        // The exact scenes are analysed differently from a suspension: name the scene
+        // in their key (a phi = 0 run cached before the column analysis existed is
+        // then recomputed), and leave a suspension's key as it was.
+        let scene = match SceneKind::of(&self.config) {
+            SceneKind::Suspension => None,
+            SceneKind::Column => Some("column"),
+            SceneKind::Slab => Some("slab"),
+            SceneKind::ShockTube => Some("shock_tube"),
+        };
+        if let (Some(scene), serde_yaml::Value::Mapping(m)) = (scene, &mut v) {
+            m.insert("scene".into(), scene.into());
+        }
+        v
+    }
+    fn inputs(&self) -> Vec<String> {
+        vec!["average".into(), "impact".into(), "geometry".into()]
+    }
+    fn run(&self, ctx: &StageContext) -> Result<(), String> {
+        in_dimension!(self.config.geometry.dims, self, ctx)
+    }
+}

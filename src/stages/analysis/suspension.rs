@@ -1,0 +1,615 @@
+//! The findings of a suspension (and of a slab, its phi = 1 case): the front and its
+//! zone at every snapshot, the fluid's wall shock before the contact, the transmitted
+//! wave's speed and the plateaus either side of it, each against the equilibrium
+//! Hugoniots ([`Waves`]), and in a slab the L1 errors against its exact solution.
+
+use super::column;
+use super::findings::{Comparison, Findings, SnapshotResult, Units, paper_note};
+use super::fronts::{front_at, leading_edge};
+use super::integrity;
+use super::layers::Layers;
+use super::plateaus::{oscillation, plateau};
+use super::profile_error::{ProfileErrors, l1_errors};
+use super::shapes::{integrity_around, mean_shapes};
+use super::speeds::speed;
+use super::zones::{ZoneLength, relaxation_length};
+use crate::config::{AnalysisParams, PipelineConfig};
+use crate::io::profiles::ProfileSet;
+use crate::sph::Vector;
+use crate::sph::particles::State;
+use crate::stages::exact::slab::SlabExact;
+use crate::stages::exact::waves::Waves;
+use crate::stages::geometry::lattice_shape;
+use crate::stages::inclusions::{CentreIndex, Membership};
+use crate::stages::scene;
+
+/// The particles of a run as the analysis needs them: each snapshot by index, the
+/// initial lattice (for the inclusions' membership and shapes), the inclusion centres.
+pub struct Particles<'a, const D: usize, S> {
+    /// Snapshot `k`'s state.
+    pub snapshot: S,
+    /// The initial lattice (a window's: every particle that was ever in it).
+    pub initial: &'a State<D>,
+    /// The inclusions' centres.
+    pub centres: &'a [Vector<D>],
+}
+
+/// The analysis of profiles `set` (at the snapshots) and `dense` (the dense time
+/// series), and of `particles`, for a scene of realised volume fraction `phi`.
+pub fn findings<const D: usize, S>(
+    c: &PipelineConfig,
+    params: &AnalysisParams,
+    set: &ProfileSet,
+    dense: &ProfileSet,
+    mut particles: Particles<'_, D, S>,
+    phi: f64,
+) -> Result<Findings, String>
+where
+    S: FnMut(usize) -> Result<State<D>, String>,
+{
+    let scene = Scene::new(c, params, Waves::of(c, phi)?, set, dense);
+    let snapshots = scene.snapshot_results(&mut particles)?;
+    let trajectory = scene.trajectory();
+    let fluid = scene.fluid(&snapshots, &trajectory);
+    let transmitted = scene.transmitted(&snapshots, &trajectory);
+    let density_from_spacing = scene.density_from_spacing(&transmitted, &mut particles)?;
+    let units = Units::of(c)?;
+    let comparisons = scene.comparisons(&units, &fluid, &transmitted, density_from_spacing);
+    let errors = scene.slab_errors(&snapshots, transmitted.reference, &mut particles.snapshot)?;
+    let waves = &scene.waves;
+    let front_exact = snapshots
+        .iter()
+        .map(|s| waves.front_position(s.t))
+        .collect();
+    let medium = scene.medium();
+    Ok(Findings {
+        comparisons,
+        reference: transmitted.reference,
+        front_exact,
+        events: vec![
+            ("contact_time", waves.contact_time),
+            ("right_wall_time", waves.right_wall_time),
+            ("right_wall_reached_time", scene.wall_reached_at),
+        ],
+        summary: format!(
+            "the shock reaches {medium} at {} and the right wall at {} (Hugoniots)",
+            units.time(waves.contact_time),
+            units.time(waves.right_wall_time)
+        ),
+        inclusions: !scene.slab,
+        errors,
+        notes: paper_note(c, waves.fluid_pressure),
+        units,
+        trajectory,
+        extra: vec![("fluid_pressure_oscillation", fluid.oscillation)],
+        snapshots,
+    })
+}
+
+/// The scene's configuration, exact waves and profiles, with the lengths every
+/// measure uses.
+struct Scene<'a> {
+    c: &'a PipelineConfig,
+    params: &'a AnalysisParams,
+    waves: Waves,
+    set: &'a ProfileSet,
+    dense: &'a ProfileSet,
+    /// Inclusion diameter, m.
+    d: f64,
+    v0: f64,
+    /// How far a measure keeps from a front, a contact or a wall, m.
+    margin: f64,
+    /// phi = 1: the "mixture" is the metal alone, with no zone and no inclusions.
+    slab: bool,
+    /// From when on every result may feel the right wall, s.
+    wall_reached_at: f64,
+}
+
+/// The fluid's wall shock, measured before the contact.
+struct Fluid {
+    speed: f64,
+    pressure: f64,
+    density: f64,
+    /// The pressure's largest departure from its plateau ([`oscillation`]).
+    oscillation: f64,
+}
+
+/// The wave transmitted into the suspension, at the reference snapshot.
+struct Transmitted {
+    /// The snapshot the headline results come from.
+    reference: Option<usize>,
+    /// Wall-frame shock speed, m/s.
+    speed: f64,
+    /// Behind the zone and ahead of the front: (snapshot, from, to) in m.
+    behind: Option<(usize, f64, f64)>,
+    ahead: Option<(usize, f64, f64)>,
+}
+
+impl<'a> Scene<'a> {
+    fn new(
+        c: &'a PipelineConfig,
+        params: &'a AnalysisParams,
+        waves: Waves,
+        set: &'a ProfileSet,
+        dense: &'a ProfileSet,
+    ) -> Self {
+        let (d, v0) = (c.geometry.diameter, c.impact.v0);
+        let mut scene = Self {
+            c,
+            params,
+            waves,
+            set,
+            dense,
+            d,
+            v0,
+            margin: params.margin * d,
+            slab: c.geometry.is_slab(),
+            wall_reached_at: f64::INFINITY,
+        };
+        scene.wall_reached_at = [scene.first_near_wall(dense), scene.first_near_wall(set)]
+            .into_iter()
+            .flatten()
+            .fold(scene.waves.right_wall_time, f64::min);
+        scene
+    }
+
+    /// "the suspension", or "the slab".
+    fn medium(&self) -> &'static str {
+        if self.slab {
+            "the slab"
+        } else {
+            "the suspension"
+        }
+    }
+
+    /// The right wall: the Hugoniots give when the equilibrium shock meets it, but the
+    /// leading edge of a transmitted wave can run ahead of that (at low phi the water
+    /// between the spheres carries it faster), so the profiles say too: the first
+    /// record of `profiles` (in time order) whose leading edge has come within the
+    /// margin of the wall, from which every result is taken to feel the wall.
+    fn first_near_wall(&self, profiles: &ProfileSet) -> Option<f64> {
+        (0..profiles.times.len())
+            .find(|&k| {
+                let t = profiles.times[k];
+                let u = profiles.field("velocity_x_mixture", k);
+                let edge = leading_edge(&self.waves, &profiles.x, u, t);
+                edge >= self.c.geometry.suspension_length - self.v0 * t - self.margin
+            })
+            .map(|k| profiles.times[k])
+    }
+
+    /// Whether a wave reflected from a wall may have reached anything within `behind`
+    /// of the front at time `t`.
+    fn reflected(&self, t: f64, behind: f64) -> bool {
+        t >= self.wall_reached_at || self.waves.reflected(t, behind)
+    }
+
+    /// Each snapshot's front, zone, inclusion shapes and integrity, and its flag.
+    fn snapshot_results<const D: usize, S>(
+        &self,
+        particles: &mut Particles<'_, D, S>,
+    ) -> Result<Vec<SnapshotResult>, String>
+    where
+        S: FnMut(usize) -> Result<State<D>, String>,
+    {
+        let (c, d, waves, set) = (self.c, self.d, &self.waves, self.set);
+        let initial = particles.initial;
+        let membership = Membership::find(
+            initial,
+            &CentreIndex::new(particles.centres, d, c.geometry.cross_section),
+        );
+        let owner = integrity::owners(&membership.members, initial.particles.x.len());
+        let spacing = d / c.geometry.particles_per_diameter as f64;
+        let domain = scene::domain::<D>(c, -self.v0);
+        let shapes0: Vec<_> = (0..particles.centres.len())
+            .map(|k| membership.moments(initial, k).map(|m| m.1))
+            .collect();
+        let mut snapshots = Vec::new();
+        for (k, &t) in set.times.iter().enumerate() {
+            let front = front_at(waves, &set.x, set.field("velocity_x_mixture", k), t);
+            let contact = waves.contact_position(t);
+            let zones = self.zones(k, t, front, contact);
+            let state = (particles.snapshot)(k)?;
+            let (shape_behind, shape_ahead) = mean_shapes(&membership, &shapes0, &state, front, d);
+            let mut result = SnapshotResult {
+                t,
+                front,
+                lengths: zones.iter().map(|z| z.length).collect(),
+                at_least: zones.iter().map(|z| z.at_least).collect(),
+                reflected: false,
+                shape_behind,
+                shape_ahead,
+                integrity: integrity_around(&state, &owner, front, d, spacing, &domain)?,
+            };
+            // Every result of a snapshot is measured between the contact and the front:
+            // the zone behind the front, and behind it the plateau (in a slab, the metal
+            // with no zone), which is sampled back to the contact. So the whole of it
+            // must be clear of reflected waves.
+            let reach = if front > contact {
+                front - contact
+            } else {
+                result.zone() * d + self.margin
+            };
+            result.reflected = self.reflected(t, reach);
+            snapshots.push(result);
+        }
+        Ok(snapshots)
+    }
+
+    /// Snapshot `k`'s relaxation length for each threshold, in D (NaN before the
+    /// front has passed the contact, and in a slab).
+    fn zones(&self, k: usize, t: f64, front: f64, contact: f64) -> Vec<ZoneLength> {
+        let set = self.set;
+        let in_suspension = t > self.waves.contact_time;
+        self.params
+            .thresholds
+            .iter()
+            .map(|thr| {
+                if in_suspension && front > contact && !self.slab {
+                    let z = relaxation_length(
+                        &set.x,
+                        set.field("velocity_x_fluid", k),
+                        set.field("velocity_x_metal", k),
+                        front,
+                        contact + self.margin,
+                        thr * self.v0,
+                    );
+                    ZoneLength {
+                        length: z.length / self.d,
+                        ..z
+                    }
+                } else {
+                    ZoneLength {
+                        length: f64::NAN,
+                        at_least: false,
+                    }
+                }
+            })
+            .collect()
+    }
+
+    /// The front's trajectory over the dense series, with the exact one: (t, x, x
+    /// exact).
+    fn trajectory(&self) -> Vec<(f64, f64, f64)> {
+        let dense = self.dense;
+        (0..dense.times.len())
+            .map(|k| {
+                let t = dense.times[k];
+                let u = dense.field("velocity_x_mixture", k);
+                (
+                    t,
+                    front_at(&self.waves, &dense.x, u, t),
+                    self.waves.front_position(t),
+                )
+            })
+            .collect()
+    }
+
+    /// The wall shock in the fluid: its speed fitted to the dense series where it has
+    /// at least two usable points, else to the snapshots' fronts; its plateau at the
+    /// last snapshot before the contact with one to measure, else at the last such
+    /// record of the dense series.
+    fn fluid(&self, snapshots: &[SnapshotResult], trajectory: &[(f64, f64, f64)]) -> Fluid {
+        let (g, margin, waves) = (&self.c.geometry, self.margin, &self.waves);
+        let dense_fluid: Vec<(f64, f64)> = trajectory
+            .iter()
+            .filter(|&&(t, f, _)| {
+                t < waves.contact_time && f.is_finite() && f > -g.fluid_length + margin
+            })
+            .map(|&(t, f, _)| (t, f))
+            .collect();
+        let fluid_points: Vec<(usize, f64, f64)> = snapshots
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.t < waves.contact_time && s.front.is_finite())
+            .map(|(k, s)| (k, s.t, s.front))
+            .collect();
+        let fluid = fluid_points
+            .iter()
+            .rev()
+            .find(|(_, _, f)| f - margin > -g.fluid_length + margin);
+        let dense_record = (0..self.dense.times.len()).rev().find(|&k| {
+            let (t, f, _) = trajectory[k];
+            t < waves.contact_time && f.is_finite() && f - margin > -g.fluid_length + margin
+        });
+        let window = |name: &str, measure: fn(&[f64], &[f64], f64, f64) -> f64| {
+            let (profiles, k, f) = match (fluid, dense_record) {
+                (Some(&(k, _, f)), _) => (self.set, k, f),
+                (None, Some(k)) => (self.dense, k, trajectory[k].1),
+                (None, None) => return f64::NAN,
+            };
+            measure(
+                &profiles.x,
+                profiles.field(name, k),
+                -g.fluid_length + margin,
+                f - margin,
+            )
+        };
+        let speed = if dense_fluid.len() >= 2 {
+            speed(&dense_fluid, (0.0, -g.fluid_length))
+        } else {
+            speed(
+                &fluid_points.iter().map(|p| (p.1, p.2)).collect::<Vec<_>>(),
+                (0.0, -g.fluid_length),
+            )
+        };
+        Fluid {
+            speed,
+            pressure: window("pressure_mixture", plateau),
+            density: window("density_mixture", plateau),
+            oscillation: window("pressure_mixture", oscillation),
+        }
+    }
+
+    /// The transmitted wave: the reference snapshot (the last unflagged one with the
+    /// front inside the suspension, else the last with the front inside it), the
+    /// shock speed (fitted to the dense series where it has two usable points, else
+    /// to the unflagged snapshots' fronts), and the stretches behind the zone and
+    /// ahead of the front its plateaus are measured over.
+    fn transmitted(
+        &self,
+        snapshots: &[SnapshotResult],
+        trajectory: &[(f64, f64, f64)],
+    ) -> Transmitted {
+        let (margin, waves) = (self.margin, &self.waves);
+        let dense_suspension: Vec<(f64, f64)> = trajectory
+            .iter()
+            .filter(|&&(t, f, _)| {
+                t > waves.contact_time
+                    && f.is_finite()
+                    && f > waves.contact_position(t) + 2.0 * margin
+                    && !self.reflected(t, margin)
+            })
+            .map(|&(t, f, _)| (t, f))
+            .collect();
+        let inside: Vec<usize> = (0..snapshots.len())
+            .filter(|&k| {
+                let s = &snapshots[k];
+                s.t > waves.contact_time
+                    && s.front.is_finite()
+                    && s.front > waves.contact_position(s.t) + 2.0 * margin
+            })
+            .collect();
+        let reference = inside
+            .iter()
+            .rev()
+            .find(|&&k| !snapshots[k].reflected)
+            .or(inside.last())
+            .copied();
+        let contact_origin = (
+            waves.contact_time,
+            waves.contact_position(waves.contact_time),
+        );
+        let speed = if dense_suspension.len() >= 2 {
+            speed(&dense_suspension, contact_origin)
+        } else {
+            speed(
+                &inside
+                    .iter()
+                    .filter(|&&k| !snapshots[k].reflected)
+                    .map(|&k| (snapshots[k].t, snapshots[k].front))
+                    .collect::<Vec<_>>(),
+                contact_origin,
+            )
+        };
+        let (behind, ahead) = reference.map_or((None, None), |k| {
+            let s = &snapshots[k];
+            let zone = s.zone() * self.d;
+            let back = waves.contact_position(s.t) + margin;
+            let wall = self.c.geometry.suspension_length - self.v0 * s.t;
+            (
+                Some((k, back, (s.front - zone - margin).max(back))),
+                Some((k, s.front + margin, wall - margin)),
+            )
+        });
+        Transmitted {
+            reference,
+            speed,
+            behind,
+            ahead,
+        }
+    }
+
+    /// The mean of profile `name` over `zone` (NaN with none).
+    fn plateau(&self, name: &str, zone: Option<(usize, f64, f64)>) -> f64 {
+        zone.map_or(f64::NAN, |(k, lo, hi)| {
+            plateau(&self.set.x, self.set.field(name, k), lo, hi)
+        })
+    }
+
+    /// In a slab (not a window), the density of the initial lattice layers the plateau
+    /// behind the transmitted shock holds: their mass over the volume they span
+    /// ([`Layers`]), a check against conservation independent of the particles' own
+    /// densities. Not in a suspension: there a layer's water and gold part by a good
+    /// fraction of the spacing as the water flows round the spheres, so its position,
+    /// and the span of a plateau a few D long, is uncertain by ten per cent. NaN where
+    /// it does not apply.
+    fn density_from_spacing<const D: usize, S>(
+        &self,
+        transmitted: &Transmitted,
+        particles: &mut Particles<'_, D, S>,
+    ) -> Result<f64, String>
+    where
+        S: FnMut(usize) -> Result<State<D>, String>,
+    {
+        let c = self.c;
+        Ok(match transmitted.behind {
+            Some((k, lo, hi)) if self.slab && !c.geometry.is_window() => {
+                let (spacing, _, ny) = lattice_shape(&c.geometry);
+                let area = (ny as f64 * spacing).powi(D as i32 - 1);
+                let along_x = |s: &State<D>| s.particles.x.iter().map(|p| p[0]).collect();
+                let x0: Vec<f64> = along_x(particles.initial);
+                let x: Vec<f64> = along_x(&(particles.snapshot)(k)?);
+                let origin = -c.geometry.fluid_length;
+                Layers::new(
+                    &x0,
+                    &x,
+                    &particles.initial.particles.m,
+                    origin,
+                    spacing,
+                    area,
+                )
+                .density(lo, hi)
+            }
+            _ => f64::NAN,
+        })
+    }
+
+    /// Every measured value beside its analytic one: the fluid's wall shock, the
+    /// transmitted wave and the plateau behind it (with its pressure from the
+    /// momentum jump across the steady wave, P_b = P_a + rho_a (U - u_a) (u_b - u_a),
+    /// for the measured shock speed and velocities), each phase's pressure and the
+    /// metal fraction either side in a suspension, the layers' density in a slab.
+    fn comparisons(
+        &self,
+        units: &Units,
+        fluid: &Fluid,
+        transmitted: &Transmitted,
+        density_from_spacing: f64,
+    ) -> Vec<Comparison> {
+        let (waves, slab) = (&self.waves, self.slab);
+        let (behind_zone, ahead_zone) = (transmitted.behind, transmitted.ahead);
+        let behind = |name: &str| self.plateau(name, behind_zone);
+        let ahead = |name: &str| self.plateau(name, ahead_zone);
+        let u_ahead = ahead("velocity_x_mixture");
+        let pressure_from_jump = ahead("pressure_mixture")
+            + ahead("density_mixture")
+                * (transmitted.speed - u_ahead)
+                * (behind("velocity_x_mixture") - u_ahead);
+        let (p_scale, p_unit) = units.pressure();
+        let mut comparisons = column::fluid_comparisons(
+            units,
+            [fluid.speed, fluid.pressure, fluid.density],
+            [
+                waves.fluid_shock_speed,
+                waves.fluid_pressure,
+                waves.fluid_density,
+            ],
+        );
+        // In a slab the "mixture" is the metal alone: the transmitted shock, and the
+        // contact pressure and velocity of the impedance match behind it.
+        let medium = self.medium();
+        let what_behind = if slab {
+            "the transmitted shock"
+        } else {
+            "the zone"
+        };
+        comparisons.extend([
+            Comparison {
+                name: "mixture_shock_speed",
+                label: format!("shock speed in {medium}, wall frame (m/s)"),
+                scale: 1.0,
+                simulated: transmitted.speed,
+                exact: waves.mixture_shock_speed,
+            },
+            Comparison {
+                name: "mixture_pressure",
+                label: format!("pressure behind {what_behind} in {medium} ({p_unit})"),
+                scale: p_scale,
+                simulated: behind("pressure_mixture"),
+                exact: waves.mixture_pressure,
+            },
+            Comparison {
+                name: "mixture_velocity",
+                label: if slab {
+                    "contact velocity, metal behind the shock (m/s)".into()
+                } else {
+                    "mixture velocity behind the zone (m/s)".into()
+                },
+                scale: 1.0,
+                simulated: behind("velocity_x_mixture"),
+                exact: waves.mixture_velocity,
+            },
+            Comparison {
+                name: "mixture_density",
+                label: if slab {
+                    "metal density behind the transmitted shock (kg/m3)".into()
+                } else {
+                    "mixture density behind the zone (kg/m3)".into()
+                },
+                scale: 1.0,
+                simulated: behind("density_mixture"),
+                exact: waves.mixture_density,
+            },
+            Comparison {
+                name: "mixture_pressure_from_jump",
+                label: format!("  pressure from the measured shock speed and velocity ({p_unit})"),
+                scale: p_scale,
+                simulated: pressure_from_jump,
+                exact: waves.mixture_pressure,
+            },
+        ]);
+        if slab {
+            comparisons.push(Comparison {
+                name: "mixture_density_from_spacing",
+                label: "  metal density from the lattice layers' spacing (kg/m3)".into(),
+                scale: 1.0,
+                simulated: density_from_spacing,
+                exact: waves.mixture_density,
+            });
+            return comparisons;
+        }
+        let g = &self.c.geometry;
+        comparisons.extend([
+            // Each phase's own volume-weighted pressure behind the zone: at equilibrium
+            // both are the mixture's, and apart they say how far from it the phases
+            // still are once their velocities agree.
+            Comparison {
+                name: "suspension_fluid_pressure",
+                label: format!(
+                    "  {} between the inclusions, behind the zone ({p_unit})",
+                    g.fluid
+                ),
+                scale: p_scale,
+                simulated: behind("pressure_fluid"),
+                exact: waves.mixture_pressure,
+            },
+            Comparison {
+                name: "suspension_metal_pressure",
+                label: format!("  {} inclusions, behind the zone ({p_unit})", g.metal),
+                scale: p_scale,
+                simulated: behind("pressure_metal"),
+                exact: waves.mixture_pressure,
+            },
+            Comparison {
+                name: "metal_fraction_ahead",
+                label: "metal volume fraction ahead of the front".into(),
+                scale: 1.0,
+                simulated: ahead("volume_fraction_metal"),
+                exact: waves.metal_fraction_ahead,
+            },
+            Comparison {
+                name: "metal_fraction_behind",
+                label: "metal volume fraction behind the zone (no compaction)".into(),
+                scale: 1.0,
+                simulated: behind("volume_fraction_metal"),
+                exact: waves.metal_fraction_behind,
+            },
+        ]);
+        comparisons
+    }
+
+    /// A slab has an exact whole-box solution ([`SlabExact`]) when the wave reflected
+    /// into the fluid is a shock, until a wave meets a wall or comes back to the
+    /// contact: the reference snapshot's L1 errors against it, if it is that early.
+    fn slab_errors<const D: usize>(
+        &self,
+        snapshots: &[SnapshotResult],
+        reference: Option<usize>,
+        snapshot: &mut impl FnMut(usize) -> Result<State<D>, String>,
+    ) -> Result<Option<ProfileErrors>, String> {
+        let c = self.c;
+        Ok(match reference {
+            Some(k) if self.slab => match SlabExact::of(c, &self.waves)? {
+                Some(exact) if snapshots[k].t <= exact.until => {
+                    let t = snapshots[k].t;
+                    Some(l1_errors(&snapshot(k)?, &scene::materials(c)?, |x| {
+                        exact.at(x, t)
+                    })?)
+                }
+                _ => None,
+            },
+            _ => None,
+        })
+    }
+}
