@@ -1,4 +1,4 @@
-# Speed against accuracy (issue 5): every exact case at several resolutions with each
+# Speed against accuracy: every exact case at several resolutions with each
 # scheme, the same particles and the same time-step rule (CFL 0.3) for all of them.
 #
 # Lines: contact SPH first order; second order with minmod; second order with van Leer
@@ -12,20 +12,19 @@
 # Its relaxation length is not charted: in this scene the zone still fills the whole
 # shocked suspension when the first reflection arrives (a lower bound only). The last
 # case is the scene where the zone ends inside the shocked suspension, paper.yaml's
-# (80 000 particles at 5 per D, about 14 min a run on 2 cores), too dear for a sweep of
-# every scheme: it runs contact SPH first order alone (paper.yaml's scheme), at 4, 5 and
-# 6 per D, and charts the relaxation lengths and the transmitted shock against the
-# finest run, and the water plateau against the Hugoniot. Its 5 per D run is
-# paper.yaml's, shared through the cache.
+# (80 000 particles at 5 per D), too dear for a sweep of every scheme: it runs contact
+# SPH first order alone (paper.yaml's scheme), at 4, 5 and 6 per D, and charts the
+# relaxation lengths and the transmitted shock against the finest run, and the water
+# plateau against the Hugoniot. Its 5 per D run is paper.yaml's, shared through the
+# cache.
 #
 # `mesoshock study experiments/convergence.yaml` writes, into
 # artifacts/studies/convergence/: summary.{csv,nc} (every run, with its cost:
 # particles, steps, particle-steps, the impact's wall time), convergence.{csv,nc} (one
 # row per charted point, with the observed order of its line) and
 # convergence_<case>.{png,svg}: error against particle-steps, log-log, one line per
-# scheme. Adding a resolution to a list computes only that resolution. About 35 min on
-# 2 cores for the first four cases, most of it the 3D case at 10 per D, and 51 min more
-# for the paper scene (6.8, 14.3 and 30.3 min at 4, 5 and 6 per D on 2026-12-18).
+# scheme. Adding a resolution to a list computes only that resolution. Results and run
+# times: docs/results.md, "Speed against accuracy".
 #
 # The schemes are zipped per case (`zip: *schemes`, a YAML alias of the first case's),
 # so that the paper scene can run one of them.

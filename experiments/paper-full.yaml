@@ -1,10 +1,12 @@
-# The paper's scene exactly as shared/paper.txt states it (section 3): 1 um gold spheres
-# at phi = 0.3 in water, L_f = 300 um, L_fM = 150 um, L_y = L_z = 4 D, 15 SPH particles
-# per D (60 across the cross-section): 6750 x 60 x 60 = 24.3 M particles, P0 = 0,
-# v0 = 2000 m/s. It is far beyond this 2-core machine: `mesoshock run
+# The paper's scene exactly as the paper (Egorova, Mursov, Zhakhovsky, Parshikov, "Shock
+# interaction with suspension of metallic particles in liquid") states it (section 3):
+# 1 um gold spheres at phi = 0.3 in water, L_f = 300 um, L_fM = 150 um, L_y = L_z = 4 D,
+# 15 SPH particles per D (60 across the cross-section): 6750 x 60 x 60 = 24.3 M
+# particles, P0 = 0, v0 = 2000 m/s. It is far beyond a 2-core machine: `mesoshock run
 # experiments/paper-full.yaml --dry-run` prints its particle count, memory and an
-# estimate of its cost from the measured throughput (about 15 GB, and months on 2 cores;
-# experiments/paper.yaml is the reduced scene that runs here).
+# estimate of its cost from the measured throughput (docs/results.md quotes it);
+# experiments/paper.yaml is the reduced scene that runs on two cores, and
+# experiments/paper-window.yaml follows the paper's times in a window.
 #
 # Snapshot times are counted from the moment the wall shock enters the suspension, as
 # the paper's are from its 64.3 ns (with Table 1's EOS that moment is 48.7 ns: the

@@ -1,18 +1,18 @@
-# The paper's scene (shared/paper.txt) at the paper's times, in a window that follows
-# the transmitted shock (geometry.window, docs/window.md): 1 um gold spheres at phi 0.3
-# in water, hit at 2000 m/s, the 4 D x 4 D periodic cross-section, snapshots at the
-# paper's event-aligned times (0.8 ns after the shock enters the suspension: Fig. 2;
-# 11.1 ns: Fig. 3; 19.3 ns: Fig. 4; 48 ns: Fig. 5) and between.
+# The paper's scene (1 um gold spheres at phi 0.3 in water, hit at 2000 m/s; Egorova
+# et al., docs/results.md) at the paper's first three times, in a window that follows
+# the transmitted shock (geometry.window, docs/window.md): the 4 D x 4 D periodic
+# cross-section, snapshots at the paper's event-aligned times (0.8 ns after the shock
+# enters the suspension: Fig. 2; 11.1 ns: Fig. 3; 19.3 ns: Fig. 4) and between;
+# paper-window-late.yaml goes on to Fig. 5 (48 ns).
 #
 # The box is the paper's own, virtually: 300 um of water (the shock reaches the
 # suspension 48.7 ns after the impact, as in the paper's 64.3 ns for its EOS), and
-# 200 um of suspension (the paper's 150 um would run out 45 ns after the contact, when
-# the front has crossed 150 um of it at about 3.3 km/s). Only the window holds
-# particles: 4 um of the water, already in its wall-shock state, 2 um of unshocked
-# suspension ahead of the front, and up to 40 um of material behind it (four times the
-# paper's 10 D relaxation zone: the piston first cuts about 17 ns after the contact, and
-# a cut through the disordered 3D material behind the zone disturbs it, docs/window.md);
-# the rest of the box never needs to exist.
+# 200 um of suspension. Only the window holds particles: 4 um of the water, already in
+# its wall-shock state, 2 um of unshocked suspension ahead of the front, and up to
+# 40 um of material behind it (four times the paper's 10 D relaxation zone: the piston
+# first cuts about 17 ns after the contact, and a cut through the disordered 3D
+# material behind the zone disturbs it, docs/window.md); the rest of the box never
+# needs to exist.
 #
 # The solver settings are those of experiments/paper.yaml (h = 1.3 d, the centred
 # energy split); experiments/window-resolution.yaml runs this file at 5, 8 and 10 per
@@ -38,10 +38,9 @@ relax:
   p0: 0.0
 impact:
   v0: 2000.0
-  t_end: 96.8e-9
+  t_end: 68.5e-9
   snapshots_from_contact: true
-  snapshots: [0.8e-9, 3.0e-9, 6.0e-9, 8.0e-9, 11.1e-9, 13.0e-9, 15.0e-9, 17.0e-9, 19.3e-9,
-              25.0e-9, 30.0e-9, 35.0e-9, 40.0e-9, 44.0e-9, 48.0e-9]
+  snapshots: [0.8e-9, 3.0e-9, 6.0e-9, 8.0e-9, 11.1e-9, 13.0e-9, 15.0e-9, 17.0e-9, 19.3e-9]
   cfl: 0.3
   smoothing: 1.3
   scheme:

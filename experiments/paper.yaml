@@ -1,7 +1,9 @@
-# The paper's scene (shared/paper.txt) reduced to what this 2-core machine runs in
-# under 30 minutes: 1 um gold spheres at phi = 0.3 in water, hit at 2000 m/s, P0 = 0,
-# the paper's 4 D x 4 D periodic cross-section. experiments/paper-full.yaml is the
-# scene as the paper states it (24.3 M particles; `run --dry-run` prints its cost).
+# The paper's scene (Egorova et al., "Shock interaction with suspension of metallic
+# particles in liquid") reduced to what a 2-core machine runs in under 30 minutes: 1 um
+# gold spheres at phi = 0.3 in water, hit at 2000 m/s, P0 = 0, the paper's 4 D x 4 D
+# periodic cross-section. experiments/paper-full.yaml is the scene as the paper states
+# it (24.3 M particles; `run --dry-run` prints its cost). Results and run times:
+# docs/results.md, "The paper's experiment".
 #
 # The reductions, and what each changes:
 # - Water column L_f = 24 um instead of 300 um. The water in front only carries the wall
@@ -13,35 +15,18 @@
 #   shock enters the suspension, when 7.3 D of suspension is shocked; a longer zone is
 #   reported as a lower bound ("L >= ...").
 # - t_end = 3.3 ns after the shock enters the suspension (7.2 ns): the last snapshot
-#   the reflection bound leaves clean is 3.0 ns after it. With the seed's defaults
-#   (h = d, the star energy split) the solver did not hold this scene past 5.94 ns:
-#   - with t_end = 7.1 ns the run failed at 5.94 ns (step 1095): a gold particle in the
-#     shocked suspension reached rho = 33 094 kg/m3 (rho/rho0 1.71) with a negative
-#     internal energy (-2.5e5 J/kg), where the seed's Grueneisen form has c^2 < 0;
-#   - with L_f = 40 um, the layer of water particles at the fixed wall, held at
-#     12.3 GPa, lost its lattice order over a few ns (by 7.5 ns 406 of its 425
-#     particles had moved more than 0.1 spacing sideways) and at 7.87 ns one reached
-#     1.7e-15 m from the wall, where its mirror ghost no longer pushes it back (the run
-#     now stops there with the particle named, rather than standing still).
-#   - with impact.scheme.energy: centred (the energy equation split like the density
-#     rate, src/sph/scheme/contact.rs) and t_end = 7.2 ns, the first failure is gone
-#     (no negative internal energy), and the run stops at 6.21 ns (step 1168) on the
-#     second: water particle 285 of the wall layer, a pair closing too fast. A 3D
-#     water-onto-gold slab with a 1 D cross-section (4000 particles, under a minute)
-#     shows the same: the wall layer collapses at 5.77 ns with the seed's split; with
-#     the centred one the run passes it and stops at 7.93 ns on gold compressed to
-#     rho/rho0 = 1.87, past the seed EOS's imaginary sound speed. A 1D column does
-#     neither, so the cause is three-dimensional: the uniaxially compressed lattice
-#     rearranging.
-#   With `smoothing: 1.3` (h = 1.3 d, tests/smoothing.rs) as well, the run reaches
-#   7.2 ns (21 min on 2 shared cores): the zone now ends inside the shocked suspension.
+#   the reflection bound leaves clean is 3.0 ns after it. The solver's defaults (the
+#   paper's h = d and star energy split) do not hold this scene that long; the two
+#   settings under impact below do (docs/results.md, "Why paper.yaml departs from the
+#   solver's defaults"), and the zone then ends inside the shocked suspension.
 # - Suspension L_fM = 16 um instead of 150 um: the front crosses about 6 um of it by
 #   t_end, and the right wall (moving with the suspension) sees nothing before then.
 # - 5 particles per D instead of 15: the one reduction that changes the physics, since
 #   each sphere is resolved by about 65 particles instead of 1 770. The relaxation
 #   length and the sphere deformation are resolution-dependent quantities; the
-#   convergence study (issue 5) is where their dependence is measured. The plateau
-#   states behind the shocks are set by the Hugoniots and do not depend on it.
+#   convergence study (experiments/convergence.yaml) is where their dependence is
+#   measured. The plateau states behind the shocks are set by the Hugoniots and do
+#   not depend on it.
 # 40 x 4 x 4 D at 5 per D: 200 x 20 x 20 = 80 000 particles.
 #
 # Snapshots are counted from the moment the wall shock enters the suspension, as the
@@ -68,10 +53,12 @@ impact:
   snapshots_from_contact: true
   snapshots: [0.8e-9, 1.2e-9, 1.8e-9, 2.4e-9, 3.0e-9, 3.3e-9]
   cfl: 0.3
-  # Both off the seed's defaults, both for the reasons above: h = 1.3 d keeps the
-  # compressed 3D lattice from rearranging (the wall-layer failure), and the centred
-  # energy split keeps internal energies on their own P dV path (the negative-energy
-  # failure). Together the run reaches t_end.
+  # Both off the solver's defaults (the paper's), both because with the defaults the run
+  # stops before t_end: h = 1.3 d keeps the compressed 3D lattice at the wall from
+  # rearranging until a wall particle reaches the wall (tests/smoothing.rs), and the
+  # centred energy split keeps internal energies on their own P dV path, where the star
+  # split drives gold to negative internal energy and an imaginary sound speed
+  # (tests/energy_split.rs; docs/method.md). Together the run reaches t_end.
   smoothing: 1.3
   scheme:
     order: first

@@ -1,5 +1,5 @@
 # How short the water column and how narrow the cross-section of the paper's scene can
-# be before the relaxation length moves (issue 5, "model no more than a scene needs").
+# be before the relaxation length moves ("model no more than a scene needs").
 #
 # Every run is paper.yaml (5 particles per D, h = 1.3 d, centred energy split) with one
 # thing changed, and every run ends 3.3 ns after the shock reaches the suspension
@@ -12,7 +12,10 @@
 # three ways at each cross-section: how much the length moves with the placement alone
 # sets what a 5 % change means, and the mean over seeds is what to compare.
 #
-#   mesoshock study experiments/sensitivity.yaml   # about 1.5 h on 2 cores
+#   mesoshock study experiments/sensitivity.yaml
+#
+# Results and run times: docs/results.md, "How short the water column and how narrow
+# the cross-section can be".
 cases:
   - name: cross-section
     base: paper.yaml

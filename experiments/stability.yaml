@@ -1,4 +1,4 @@
-# Where methods fail (issue 5): for each scheme, how every run of a map over impact
+# Where methods fail: for each scheme, how every run of a map over impact
 # velocity, density ratio and CFL number ends: stable; oscillating (the water's
 # pressure behind the wall shock strays from its plateau by more than 10 %); or the
 # first failure the solver's guards name (NaN, negative density, EOS limit, through a
@@ -10,7 +10,7 @@
 # density ratio metal/water is 38.6, 19.3 and 4.8. Each v0 comes with its t_end, per
 # case (stability/water-gold.yaml says why): t_c + 0.9 (t_w - t_c), where t_c is when
 # the wall shock reaches the metal and t_w when the shock reflected from the metal
-# reaches the wall (the exact slab solution, stages::slab); for the light metal at
+# reaches the wall (the analysis' exact slab solution); for the light metal at
 # 6000 and 8000 m/s, where there is no exact solution (its transmitted state is past
 # its EOS), gold's. The transmitted shock is then well inside the metal and the water
 # has not been shocked a third time. Velocities 500 to 8000 m/s; CFL 0.1 to 1.0
@@ -29,6 +29,7 @@
 # largest CFL at which every run of the scheme at that CFL or below, not past the EOS
 # limit, is stable. A failed run is recorded in artifacts/failures/<stage>/<key>.json,
 # so a rerun and `mesoshock figures experiments/stability.yaml` compute nothing.
+# Results and run times: docs/results.md, "Where methods fail".
 cases:
   - name: water-heavy (rho ratio 38.6)
     base: stability/water-heavy.yaml

@@ -10,24 +10,19 @@
 # slower). The slower the impact, the longer the zone, but the slower the reflected
 # waves too, so the slower runs go on longer; the analysis flags every snapshot a wave
 # reflected from a wall may have reached and the summary reads the last one before
-# that: 6.0, 5.0, 3.3, 3.0 and 1.8 ns after the contact at 500 ... 3000 m/s
-# (measured 2026-12-18, README "Experiments").
+# that. Results, run times and the snapshot each run is read at: docs/results.md, "The
+# relaxation length over v0".
 #
-# Above 2000 m/s the Table 1 gold leaves its EOS: its Grueneisen term in the seed's
-# gamma rho form has c^2 < 0 past rho/rho0 = 1.842, which the shocked gold reaches (on
-# the default scene, 2026-12-17: at 3000 m/s 1.2-1.4 ns after the contact, at 4000 m/s
-# 0.9 ns after it, also with 12 um of water). So the second case takes gold with the
-# same Hugoniot in the common gamma0 rho0 form (no such limit before the Hugoniot's
-# own at 3.1 rho0).
+# Above 2000 m/s the Table 1 gold leaves its EOS: its Grueneisen term in the paper's
+# gamma rho form has c^2 < 0 past rho/rho0 = 1.842, which the shocked gold reaches at
+# 3000 m/s and above. So the second case takes gold with the same Hugoniot in the
+# common gamma0 rho0 form (no such limit before the Hugoniot's own at 3.1 rho0).
 #
-# 4000 m/s is not in the file: there the Table 1 water gives out. Run as this file's
-# second case (2026-12-18), the water at the contact, squeezed between the wall shock
-# and the gold, reached 2.13 rho0 by 1.6 ns after the contact and 2.21 rho0 by 2.2 ns,
-# near the linear Hugoniot's singular compression s / (s - 1) = 2.25, where this EOS's
-# pressure and sound speed diverge (particle 56679: 623 GPa, c = 117 km/s). The CFL
-# step follows the sound speed (3.6 fs at the start, 1.0 fs at 4.05 ns, 0.38 fs at
-# 4.62 ns); the run was stopped there, 72 min in on one thread. It needs a water EOS
-# that holds past 2.2 rho0, not another solver setting.
+# 4000 m/s is not in the file: there the Table 1 water gives out. The water at the
+# contact, squeezed between the wall shock and the gold, approaches the linear
+# Hugoniot's singular compression s / (s - 1) = 2.25, where this EOS's pressure and
+# sound speed diverge and the CFL step falls with them (docs/results.md describes the
+# run). It needs a water EOS that holds past 2.2 rho0, not another solver setting.
 set:
   impact.snapshots_from_contact: true
 cases:

@@ -3,9 +3,9 @@
 # (-L_f < x < 0) and gold behind it (phi = 1), both moving at -v0 onto the fixed wall
 # at x = -L_f: the wall shock runs through the water, reaches the gold at
 # t_c = L_f / (c + s v0) (water: c 2560 m/s, s 1.8) and sends a shock into the gold
-# and one back into the water, which reaches the wall at t_w (stages::slab: from
-# 1.72 t_c at 500 m/s onto the lightest metal down to 1.22 t_c at 8000 m/s onto the
-# heaviest; the faster, the closer the twice-shocked water is to the Hugoniot
+# and one back into the water, which reaches the wall at t_w (the exact slab
+# solution: from 1.72 t_c at 500 m/s onto the lightest metal down to 1.22 t_c at
+# 8000 m/s onto the heaviest; the faster, the closer the twice-shocked water is to the Hugoniot
 # singularity, rho/rho0 = 2.25, and the faster that shock). The study sets v0 and
 # t_end = t_c + 0.9 (t_w - t_c) together: the transmitted shock is then 10 to 20
 # spacings inside the metal, and the third shock that the wall sends back (at
@@ -15,7 +15,7 @@
 # EOS at 2000 m/s). 1D because the question is the time integration and the pair terms
 # across a strong shock and a density jump, which a line of particles poses as sharply
 # as a lattice at a thousandth of the cost: 180 particles (L_f = 12 um, 6 um of metal,
-# 10 per um), about 0.1 to 1 s a run.
+# 10 per um).
 geometry:
   dims: 1
   diameter: 1.0e-6

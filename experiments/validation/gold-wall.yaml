@@ -1,4 +1,4 @@
-# Gold onto the wall at 2000 m/s (shared/method.md, validation step 2), in 1D: a column
+# Gold onto the wall at 2000 m/s (docs/validation.md), in 1D: a column
 # of liquid gold alone (phi = 0, gold as the fluid) moving at -2000 m/s hits the fixed
 # wall at x = -L_f. Exact (Table 1 gold, Us = 1593 + 1.477 Up from rest): Us =
 # 4547 m/s, so behind the wall shock the gold is at rest at P = rho0 Us Up =
@@ -8,7 +8,7 @@
 # (L_f + L_fM) / Us = 4.398 ns.
 #
 # With phi = 0 the diameter is only the length unit (spacing D / 20 = 50 nm, 400
-# particles). `mesoshock run experiments/validation/gold-wall.yaml`, about a second.
+# particles). `mesoshock run experiments/validation/gold-wall.yaml`.
 geometry:
   dims: 1
   diameter: 1.0e-6

@@ -1,5 +1,5 @@
-# The planar Noh problem (W. F. Noh, J. Comput. Phys. 72, 1987; shared/method.md,
-# validation step 4): cold ideal gas (gamma 5/3, rho 1, p 0) moving at u = -1 onto the
+# The planar Noh problem (W. F. Noh, J. Comput. Phys. 72, 1987; docs/validation.md):
+# cold ideal gas (gamma 5/3, rho 1, p 0) moving at u = -1 onto the
 # fixed wall at x = -L_f = -0.5, run to t = 0.6. It is the impact scene with the gas as
 # the fluid alone (phi = 0, v0 = 1; relax at P0 = 0 leaves it at rho0 = 1, e = 0), and
 # the right wall moves with the gas, as in Noh's problem. Exact: the shock leaves the
@@ -10,7 +10,7 @@
 # heating, and of the front) against these, and the L1 errors of rho, u and P over all
 # particles. Units are those of the problem (SI, all of order one).
 #
-# 400 particles (spacing D / 4 = 0.0025 on a unit column). About a second:
+# 400 particles (spacing D / 4 = 0.0025 on a unit column):
 # `mesoshock run experiments/validation/noh.yaml`.
 materials:
   - {name: noh-gas, kind: ideal_gas, gamma: 1.6666666666666667, rho0: 1.0}

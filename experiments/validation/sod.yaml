@@ -1,5 +1,5 @@
-# Sod's shock tube (G. A. Sod, J. Comput. Phys. 27, 1978; shared/method.md, validation
-# step 4): ideal gas (gamma 1.4) at rest in a unit tube between fixed walls, left of the
+# Sod's shock tube (G. A. Sod, J. Comput. Phys. 27, 1978; docs/validation.md): ideal
+# gas (gamma 1.4) at rest in a unit tube between fixed walls, left of the
 # diaphragm at x = 0 rho 1, p 1, right of it rho 0.125, p 0.1, run to t = 0.2. The two
 # states are geometry.initial (the fluid region x < 0 and the suspension region x > 0,
 # both gas: phi = 0), nothing is relaxed and nothing is hit (v0 = 0). Exact Riemann
@@ -13,7 +13,7 @@
 # Units are those of the problem (SI, all of order one).
 #
 # 400 particles of equal volume (spacing D / 4 = 0.0025): the masses carry the 8 : 1
-# density jump. About a second: `mesoshock run experiments/validation/sod.yaml`.
+# density jump: `mesoshock run experiments/validation/sod.yaml`.
 materials:
   # rho0 is where an impact scene would fill the gas; the tube's states replace it.
   - {name: sod-gas, kind: ideal_gas, gamma: 1.4, rho0: 1.0}

@@ -1,4 +1,4 @@
-# Water onto gold (shared/method.md, validation step 3), in 1D: a column of water
+# Water onto gold (docs/validation.md), in 1D: a column of water
 # (-L_f < x < 0) and a solid slab of gold behind it (phi = 1: the whole suspension
 # region 0 < x < L_fM is gold, no random addition), both moving at -2000 m/s onto the
 # fixed wall at x = -L_f. The wall shock (12.32 GPa, water at rest, 4160 m/s) reaches
@@ -12,7 +12,7 @@
 # before the contact against 12.32 GPa). The reshock reflected into the water comes
 # back from the wall about 3.5 ns later; the analysis flags the snapshots it may have
 # reached (from 8.5 ns on) and measures at the last one before. There it also writes
-# the particles' L1 errors against the exact whole-box solution (src/stages/slab.rs):
+# the particles' L1 errors against the exact whole-box solution of the slab:
 # the reflected shock (9437 m/s into the wall-shocked water, which it compresses to
 # 1730.2 kg/m3) reaches the wall at 7.02 ns, and the third shock that brings the water
 # to rest there (64.19 GPa) meets the contact at 8.26 ns, the end of the exact window.
@@ -26,7 +26,7 @@
 # impact scene (one v0 for everything) does not have.
 #
 # Spacing D / 10 = 100 nm, 420 particles; the water column is long so that the
-# transmitted shock crosses 16 spacings before the reflection returns. About 2 s:
+# transmitted shock crosses 16 spacings before the reflection returns:
 # `mesoshock run experiments/validation/water-gold.yaml`.
 geometry:
   dims: 1

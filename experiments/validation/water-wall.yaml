@@ -1,4 +1,4 @@
-# Water onto the wall at 2000 m/s (shared/method.md, validation step 2), in 1D: a column
+# Water onto the wall at 2000 m/s (docs/validation.md), in 1D: a column
 # of water alone (phi = 0) moving at -2000 m/s hits the fixed wall at x = -L_f. Exact
 # (Table 1 water, linear Hugoniot Us = c + s Up from rest): the water behind the wall
 # shock is at rest at P = rho0 Us Up = 12.32 GPa, rho = rho0 Us / (Us - Up) =
@@ -11,7 +11,7 @@
 #
 # With phi = 0 there are no inclusions: the diameter is only the length unit of the
 # lattice spacing (D / 20 = 50 nm, 400 particles), the bins and the plateau margin.
-# `mesoshock run experiments/validation/water-wall.yaml` takes about a second.
+# `mesoshock run experiments/validation/water-wall.yaml`.
 geometry:
   dims: 1
   diameter: 1.0e-6

@@ -1,9 +1,8 @@
 # expect: is a preset and cannot be redefined
 materials:
   - {name: gold, rho0: 19000, c: 1600, s: 1.5, gamma: 2}
-# The default pipeline: a small 3D suspension scene (gold spheres in water), sized for a
-# few minutes on 2 cores. Units are SI. Parsed and checked by src/config; the stages that
-# run it are not built yet (README, "Status").
+# A copy of an early default pipeline (a small 3D suspension scene, gold spheres in
+# water; units SI) with one field made wrong.
 geometry:
   dims: 3
   diameter: 1.0e-6            # D

@@ -1,9 +1,8 @@
 # expect: Hugoniot slope must be a positive number
 materials:
   - {name: lead, rho0: 11340, c: 2051, s: -1.46, gamma: 2.77}
-# The default pipeline: a small 3D suspension scene (gold spheres in water), sized for a
-# few minutes on 2 cores. Units are SI. Parsed and checked by src/config; the stages that
-# run it are not built yet (README, "Status").
+# A copy of an early default pipeline (a small 3D suspension scene, gold spheres in
+# water; units SI) with one field made wrong.
 geometry:
   dims: 3
   diameter: 1.0e-6            # D
