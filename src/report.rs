@@ -4,14 +4,14 @@
 //! defines the relaxation zone, an x-t diagram of the mixture pressure and velocity
 //! (from the impact's dense time series), and slices of
 //! density, pressure and u_x through the particles (the paper's Figs. 2-4); for a study
-//! the relaxation length over the first swept parameter. [`vtk`] exports a cached
+//! the relaxation length over the first swept parameter. [`vtk_export`] exports a cached
 //! particle file for ParaView the same way, from the artifact alone.
 
 use crate::config::PipelineConfig;
 use crate::convergence::Line;
 use crate::figures::{LineOptions, Map, Panel, Series, line_panels, line_panels_with, maps};
-use crate::io::nc::read_column;
-use crate::io::netcdf::read_snapshot;
+use crate::io::netcdf_file::read_column;
+use crate::io::particle_states::read_snapshot;
 use crate::io::profiles::{read_profiles, read_series};
 use crate::io::schema;
 use crate::sph::particles::State;
@@ -19,7 +19,7 @@ use crate::stages::scene;
 use crate::study::Summary;
 use std::path::{Path, PathBuf};
 
-pub mod vtk;
+pub mod vtk_export;
 
 /// The cached outputs one pipeline's figures are drawn from.
 pub struct Sources<'a> {

@@ -8,7 +8,7 @@
 use crate::config::experiment::{Experiment, plain};
 use crate::engine::stage::Breakdown;
 use crate::engine::store::read_manifest;
-use crate::io::nc::{dimension_lengths, global_attributes};
+use crate::io::netcdf_file::{dimension_lengths, global_attributes};
 use crate::io::results::{Column, write_results};
 use crate::io::schema::VarSpec;
 use std::fmt::Write as _;

@@ -6,7 +6,7 @@
 use mesoshock::config;
 use mesoshock::engine::runner::RunOptions;
 use mesoshock::engine::store::Store;
-use mesoshock::io::nc::{read_column, read_number};
+use mesoshock::io::netcdf_file::{read_column, read_number};
 use mesoshock::stages::registry;
 use std::path::{Path, PathBuf};
 

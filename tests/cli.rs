@@ -358,7 +358,7 @@ fn vtk_exports_every_snapshot_listed_in_the_pvd_with_its_time() {
         .join("artifacts/impact")
         .join(key)
         .join("output.nc");
-    let times = mesoshock::io::netcdf::snapshot_times(&impact).unwrap();
+    let times = mesoshock::io::particle_states::snapshot_times(&impact).unwrap();
     assert_eq!(times, [0.05e-9, 0.1e-9, 0.2e-9]);
     let text = std::fs::read_to_string(&pvd).unwrap();
     let sets: Vec<&str> = text.lines().filter(|l| l.contains("<DataSet ")).collect();

@@ -12,7 +12,7 @@ mod common;
 
 use common::process::{mesoshock, printed_output};
 use common::{check_books, piston, rel, wall_impact};
-use mesoshock::io::netcdf::{read_snapshot, snapshot_times};
+use mesoshock::io::particle_states::{read_snapshot, snapshot_times};
 use mesoshock::physics::material::Material;
 use mesoshock::sph::scheme::{ContactConfig, ContactSph, EnergySplit};
 

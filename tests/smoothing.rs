@@ -9,8 +9,8 @@
 mod common;
 
 use common::process::{mesoshock, printed_output as output};
-use mesoshock::io::nc::read_number;
-use mesoshock::io::netcdf::{read_snapshot, read_state, snapshot_times};
+use mesoshock::io::netcdf_file::read_number;
+use mesoshock::io::particle_states::{read_snapshot, read_state, snapshot_times};
 
 /// 5 per D, 24 um of water with 8 um more behind it (phi = 0: water alone), 1.2 um
 /// (6 particles) across, hit at 2000 m/s, run for 3.2 ns (the shock reaches the right

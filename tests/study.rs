@@ -164,7 +164,8 @@ fn a_run_that_breaks_down_is_a_row_and_the_others_go_on() {
         lines[2]
     );
     let attributes =
-        mesoshock::io::nc::global_attributes(&d.join("artifacts/studies/v/summary.nc")).unwrap();
+        mesoshock::io::netcdf_file::global_attributes(&d.join("artifacts/studies/v/summary.nc"))
+            .unwrap();
     let failed = attributes
         .iter()
         .find(|(n, _)| n == "failed_runs")

@@ -5,7 +5,7 @@
 //! justified where it is asserted). One test per file, so they run side by side, each
 //! in its own process; together about 10 s of CPU.
 
-use mesoshock::io::nc::read_number;
+use mesoshock::io::netcdf_file::read_number;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

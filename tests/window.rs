@@ -22,7 +22,7 @@
 mod common;
 
 use common::process::{mesoshock, printed_output};
-use mesoshock::io::nc::{read_column, read_number};
+use mesoshock::io::netcdf_file::{read_column, read_number};
 use mesoshock::io::profiles::{ProfileSet, read_profiles};
 use std::path::{Path, PathBuf};
 use std::process::Command;

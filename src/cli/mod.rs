@@ -519,7 +519,7 @@ fn show(
         Lookup::Missing => return Err(bad(format!("{stage} {key}: not computed yet"))),
     };
     let output = store.artifact_dir(&stage, &key).join(&manifest.output);
-    let attrs = crate::io::nc::global_attributes(&output).map_err(bad)?;
+    let attrs = crate::io::netcdf_file::global_attributes(&output).map_err(bad)?;
     if json {
         let attrs: serde_json::Map<String, serde_json::Value> = attrs
             .into_iter()

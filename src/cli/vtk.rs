@@ -1,9 +1,9 @@
 //! `vtk`: a pipeline's cached particles as VTK files for ParaView, computing nothing (as
 //! `figures` does): it finds the stage's artifact by the pipeline's keys, says so if it
-//! is not in the cache, and hands the file to [`crate::report::vtk`].
+//! is not in the cache, and hands the file to [`crate::report::vtk_export`].
 
 use super::{Failure, cached_output, failed, load_pipeline};
-use crate::report::vtk::{Layout, export};
+use crate::report::vtk_export::{Layout, export};
 use crate::stages::scene;
 use std::path::Path;
 

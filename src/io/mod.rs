@@ -1,14 +1,14 @@
 //! File formats only: what the stages read and write. [`schema`] is the one table of
-//! NetCDF names, units and long names; [`nc`] what every file shares (header, variables
-//! with units, readers by name); [`netcdf`] particle states, [`profiles`] the
-//! section-averaged profiles and [`results`] small result tables; [`vtk`] particle sets
+//! NetCDF names, units and long names; [`netcdf_file`] what every file shares (header, variables
+//! with units, readers by name); [`particle_states`] particle states, [`profiles`] the
+//! section-averaged profiles and [`results`] small result tables; [`vtk_xml`] particle sets
 //! as VTK files for ParaView; every one is written whole or not at all
 //! ([`crate::engine::atomic`]). No wall-clock time or host name ever goes into a data
 //! file, so equal inputs give byte-equal files (the manifest holds those).
 
-pub mod nc;
-pub mod netcdf;
+pub mod netcdf_file;
+pub mod particle_states;
 pub mod profiles;
 pub mod results;
 pub mod schema;
-pub mod vtk;
+pub mod vtk_xml;

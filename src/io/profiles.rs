@@ -2,7 +2,7 @@
 //! (snapshot, x), the snapshot times and the bin centres, with the caller's global
 //! attributes. float64, no time stamps, so equal inputs give byte-equal files.
 
-use super::nc::{open, values};
+use super::netcdf_file::{open, values};
 use super::results::{Column, write_results};
 use super::schema;
 use std::path::Path;

@@ -1,8 +1,8 @@
 //! Small result files (the analysis, a study's summary): named f64 variables on named
 //! dimensions, numeric scalars as global attributes beside the text ones, CF units and
-//! long_name on every variable, no time stamps. Read them back with [`super::nc`].
+//! long_name on every variable, no time stamps. Read them back with [`super::netcdf_file`].
 
-use super::nc::{create, fail, put};
+use super::netcdf_file::{create, fail, put};
 use super::schema::VarSpec;
 use std::path::Path;
 
@@ -57,7 +57,7 @@ fn write_file(
 
 #[cfg(test)]
 mod tests {
-    use super::super::nc::{read_column, read_number};
+    use super::super::netcdf_file::{read_column, read_number};
     use super::*;
 
     /// Writing over a results file that is open for reading (which the netCDF library

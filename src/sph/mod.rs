@@ -8,13 +8,13 @@
 //! [`timestep`] limits; [`solver`] strings evaluations into SSP-RK2 or Euler steps.
 
 pub mod boundary;
+pub mod cell_grid;
 pub mod consistency;
 pub mod domain;
 pub mod forward_lists;
 pub mod guard;
 pub mod lattice;
 pub mod neighbourhood;
-pub mod neighbours;
 pub mod pair_batch;
 pub mod particles;
 pub mod scheme;

@@ -14,7 +14,7 @@
 use crate::config::PipelineConfig;
 use crate::config::experiment::{Experiment, Stability, plain};
 use crate::engine::stage::Breakdown;
-use crate::io::nc::global_attributes;
+use crate::io::netcdf_file::global_attributes;
 use crate::stages::exact::{slab::SlabExact, waves::Waves};
 use crate::stages::scene;
 use std::path::{Path, PathBuf};

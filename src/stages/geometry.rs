@@ -14,7 +14,7 @@ use super::inclusions::CentreIndex;
 use super::{as_pairs, output_attributes};
 use crate::config::{GeometryParams, PipelineConfig};
 use crate::engine::stage::{Stage, StageContext};
-use crate::io::netcdf::{Table, write_state_with};
+use crate::io::particle_states::{Table, write_state_with};
 use crate::io::schema;
 use crate::physics::material::Material;
 use crate::sph::Vector;

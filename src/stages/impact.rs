@@ -26,8 +26,8 @@ use crate::config::{
 };
 use crate::engine::stage::{Breakdown, Stage, StageContext, StageError};
 use crate::engine::work::{self, Verdict};
-use crate::io::nc::read_column;
-use crate::io::netcdf::{Table, read_state, write_snapshots, write_state_with};
+use crate::io::netcdf_file::read_column;
+use crate::io::particle_states::{Table, read_state, write_snapshots, write_state_with};
 use crate::io::schema;
 use crate::physics::mixture::contact_time;
 use crate::sph::Vector;

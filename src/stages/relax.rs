@@ -15,7 +15,7 @@ use super::progress::Progress;
 use super::{as_pairs, output_attributes, scene};
 use crate::config::{PipelineConfig, RelaxParams};
 use crate::engine::stage::{Stage, StageContext};
-use crate::io::netcdf::{read_state, write_state};
+use crate::io::particle_states::{read_state, write_state};
 use crate::physics::eos::Eos;
 use crate::physics::roots::bisect;
 use crate::sph::particles::{Materials, State};

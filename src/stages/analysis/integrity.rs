@@ -14,8 +14,8 @@
 //! particles keep their index through a run, so that holds at every snapshot.
 
 use crate::sph::Vector;
+use crate::sph::cell_grid::CellGrid;
 use crate::sph::domain::Domain;
-use crate::sph::neighbours::CellGrid;
 
 /// No inclusion: a fluid particle.
 pub const NO_INCLUSION: u32 = u32::MAX;

@@ -5,9 +5,9 @@
 //! by that the state does not hold but its EOS gives (pressure, sound speed), computed
 //! here as the solver computes them, from (rho, e).
 
-use crate::io::netcdf::{read_snapshot, read_state, snapshot_times};
+use crate::io::particle_states::{read_snapshot, read_state, snapshot_times};
 use crate::io::schema::{self, VarSpec};
-use crate::io::vtk::{ParticleSet, PointArray, Values, write_pvd, write_vtu};
+use crate::io::vtk_xml::{ParticleSet, PointArray, Values, write_pvd, write_vtu};
 use crate::sph::particles::{Materials, State};
 use std::path::{Path, PathBuf};
 
@@ -173,7 +173,7 @@ pub fn export<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::netcdf::write_snapshots;
+    use crate::io::particle_states::write_snapshots;
     use crate::physics::material::Material;
     use crate::sph::Vector;
     use crate::sph::particles::Particles;

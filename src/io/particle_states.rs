@@ -4,7 +4,7 @@
 //! caller's global attributes (program version, stage, key, parameters as YAML).
 //! float64 throughout, so a state read back is the state written, bit for bit.
 
-use super::nc::{add, create, fail, open, put, read_column, values};
+use super::netcdf_file::{add, create, fail, open, put, read_column, values};
 use super::schema::{self, VarSpec};
 use crate::sph::Vector;
 use crate::sph::particles::{Particles, State};
