@@ -18,7 +18,6 @@
 pub mod console;
 pub mod cli;
 pub mod config;
-pub mod convergence;
 pub mod engine;
 pub mod estimate;
 pub mod figures;
@@ -27,8 +26,7 @@ pub mod physics;
 pub mod report;
 pub mod resources;
 pub mod sph;
-pub mod stability;
 pub mod stages;
-pub mod study;
+pub mod studies;
 #[cfg(test)]
 mod test_random;

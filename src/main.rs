@@ -5,7 +5,7 @@ use clap::Parser;
 fn main() {
     let cli = mesoshock::cli::Cli::parse();
     if let Err(f) = mesoshock::cli::run(cli) {
-        mesoshock::note!("error: {}", f.message);
-        std::process::exit(f.code);
+        mesoshock::note!("error: {}", f.message());
+        std::process::exit(f.exit_code());
     }
 }

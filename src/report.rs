@@ -8,7 +8,6 @@
 //! particle file for ParaView the same way, from the artifact alone.
 
 use crate::config::PipelineConfig;
-use crate::convergence::Line;
 use crate::figures::{LineOptions, Map, Panel, Series, line_panels, line_panels_with, maps};
 use crate::io::netcdf_file::read_column;
 use crate::io::particle_states::read_snapshot;
@@ -16,7 +15,8 @@ use crate::io::profiles::{read_profiles, read_series};
 use crate::io::schema;
 use crate::sph::particles::State;
 use crate::stages::scene;
-use crate::study::Summary;
+use crate::studies::convergence::Line;
+use crate::studies::sweep::Summary;
 use std::path::{Path, PathBuf};
 
 pub mod vtk_export;

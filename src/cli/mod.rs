@@ -1,21 +1,18 @@
-//! The command line (clap): turns arguments into options for the library and errors
-//! into exit codes: 0 done, 1 a stage failed, 2 bad input: `run`, `status`, `show`,
-//! `gc`, (in [`study`]) `study` and `figures` (in [`stability`] for an experiment
-//! with a stability section), and (in [`vtk`]) `vtk`.
+//! The command line (clap): turns arguments into calls of the library
+//! ([`crate::studies`] for `run`, `study` and `figures`; [`vtk`] for `vtk`) and its
+//! [`Failure`] into exit codes: 0 done, 1 a stage failed, 2 bad input. `status`,
+//! `show` and `gc` read the cache here.
 
-mod stability;
-mod study;
 mod vtk;
+
+pub use crate::studies::Failure;
 
 use crate::config;
 use crate::engine::key::Key;
-use crate::engine::lock::Lease;
-use crate::engine::runner::{Outcome, Pipeline, RunOptions};
-use crate::engine::stage::Breakdown;
 use crate::engine::store::{Lookup, Store};
-use crate::stages::registry;
+use crate::studies::pipelines::{LimitRequest, bad, lease, load_pipeline, pipeline_of};
 use clap::{Parser, Subcommand};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// mesoshock: shock waves through suspensions of metal spheres, as a cached pipeline.
 #[derive(Parser, Debug)]
@@ -155,182 +152,14 @@ pub struct LimitArgs {
 }
 
 impl LimitArgs {
-    /// The limits for a cache at `artifacts`; a limit that is not a positive number is
-    /// bad input.
-    fn limits(&self, artifacts: &Path) -> Result<crate::resources::Limits, Failure> {
-        for (flag, v) in [
-            ("--max-memory", self.max_memory),
-            ("--max-disk", self.max_disk),
-        ] {
-            if let Some(v) = v
-                && !(v.is_finite() && v > 0.0)
-            {
-                return Err(bad(format!("{flag} {v}: give a positive number of GB")));
-            }
+    /// The library's form of these flags.
+    pub fn request(&self) -> LimitRequest {
+        LimitRequest {
+            ignore_limits: self.ignore_limits,
+            max_memory: self.max_memory,
+            max_disk: self.max_disk,
         }
-        Ok(crate::resources::Limits::of_machine(
-            artifacts,
-            self.max_memory,
-            self.max_disk,
-        ))
     }
-}
-
-/// The estimate of pipeline `cfg` (file `file`), refused if it is degenerate or
-/// exceeds `limits` (unless they are to be ignored, when it is only said).
-fn guarded_estimate(
-    cfg: &config::PipelineConfig,
-    file: &Path,
-    threads: usize,
-    limits: &crate::resources::Limits,
-    ignore: bool,
-) -> Result<crate::estimate::Estimate, Failure> {
-    use crate::resources::{Refusal, check_run};
-    let e = crate::estimate::estimate(cfg, threads)
-        .map_err(|m| bad(format!("{}: {m}", file.display())))?;
-    match check_run(&e, limits) {
-        Ok(()) => Ok(e),
-        Err(Refusal::TooLarge(m)) if ignore => {
-            note!("{}: {m}; going on (--ignore-limits)", file.display());
-            Ok(e)
-        }
-        Err(r) => Err(bad(format!("{}: {r}", file.display()))),
-    }
-}
-
-/// The threads a command may use: 1 to four times the cores (more only slows a run,
-/// and each costs a stack).
-fn threads_or_cores(threads: Option<usize>) -> Result<usize, Failure> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    match threads {
-        None => Ok(cores),
-        Some(0) => Err(bad("--threads 0: give at least one thread")),
-        Some(t) if t > 4 * cores => Err(bad(format!(
-            "--threads {t}: more than four times this machine's {cores} cores cannot make a \
-             run faster"
-        ))),
-        Some(t) => Ok(t),
-    }
-}
-
-/// A failure with its exit code.
-#[derive(Debug)]
-pub struct Failure {
-    /// 1: a stage failed; 2: bad input.
-    pub code: i32,
-    /// What to tell the user.
-    pub message: String,
-}
-
-fn bad(message: impl Into<String>) -> Failure {
-    Failure {
-        code: 2,
-        message: message.into(),
-    }
-}
-
-/// A stage failure, or a stage missing from the cache (exit code 1).
-fn failed(message: String) -> Failure {
-    Failure { code: 1, message }
-}
-
-/// The output file and key of stage `name` of pipeline `p` (keys `keys`) in the cache,
-/// checked; an error naming the stage if it is missing or corrupt. Computes nothing.
-fn cached_output(
-    store: &Store,
-    p: &Pipeline,
-    keys: &[Key],
-    name: &str,
-) -> Result<(PathBuf, Key), String> {
-    let k = p
-        .stages
-        .iter()
-        .position(|s| s.name() == name)
-        .map(|i| &keys[i])
-        .ok_or_else(|| format!("the pipeline has no stage {name}"))?;
-    match store.lookup(name, k) {
-        Lookup::Valid(m) => Ok((store.artifact_dir(name, k).join(m.output), k.clone())),
-        Lookup::Corrupt(why) => Err(format!(
-            "stage {name} ({k}) is corrupt: {why}; run it again"
-        )),
-        Lookup::Missing => Err(format!(
-            "stage {name} ({k}) is not in the cache {}: run the pipeline first",
-            store.root().display()
-        )),
-    }
-}
-
-/// The first stage of pipeline `p` (keys `keys`) with a failure record in the cache:
-/// its name, the record's path and the breakdown it holds.
-fn recorded_failure(
-    store: &Store,
-    p: &Pipeline,
-    keys: &[Key],
-) -> Option<(String, PathBuf, Breakdown)> {
-    p.stages.iter().zip(keys).find_map(|(s, key)| {
-        store
-            .recorded_failure(s.name(), key)
-            .map(|b| (s.name().to_string(), store.failure_path(s.name(), key), b))
-    })
-}
-
-/// Record that stage `stage` of pipeline `p` broke down, as the result of that run
-/// (a rerun reads it back instead of computing again); the record's path. The
-/// unfinished folder of the stage has served and is removed.
-fn record_breakdown(
-    store: &Store,
-    p: &Pipeline,
-    keys: &[Key],
-    stage: &str,
-    b: &Breakdown,
-) -> Result<PathBuf, Failure> {
-    let i = p
-        .stages
-        .iter()
-        .position(|s| s.name() == stage)
-        .expect("the failed stage is the pipeline's");
-    let key = &keys[i];
-    let path = store
-        .record_failure(stage, key, b)
-        .map_err(|io| failed(format!("recording the failure: {io}")))?;
-    let _ = std::fs::remove_dir_all(store.partial_dir(stage, key));
-    Ok(path)
-}
-
-/// The pipeline a file describes and its stage keys; any fault is bad input.
-fn load_pipeline(path: &Path) -> Result<(config::PipelineConfig, Pipeline, Vec<Key>), Failure> {
-    let cfg = config::load(path).map_err(|e| bad(e.to_string()))?;
-    let (p, keys) = pipeline_of(&cfg)?;
-    Ok((cfg, p, keys))
-}
-
-/// The pipeline of a checked configuration and its stage keys; any fault is bad input.
-fn pipeline_of(cfg: &config::PipelineConfig) -> Result<(Pipeline, Vec<Key>), Failure> {
-    let p = registry::pipeline(cfg).map_err(bad)?;
-    let keys = p.keys().map_err(|e| bad(e.to_string()))?;
-    Ok((p, keys))
-}
-
-/// Size rayon's global pool to `threads` (default: every core) and return it. The
-/// command itself stays on the main thread: HDF5 keeps its error-printing switch per
-/// thread and netCDF turns it off only on the thread that first opens a file, so all
-/// file work happens on one thread and only the solver's loops fan out.
-fn pool(threads: Option<usize>) -> Result<usize, Failure> {
-    let threads = threads_or_cores(threads)?;
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build_global()
-        .map_err(|e| bad(format!("--threads {threads}: {e}")))?;
-    Ok(threads)
-}
-
-/// The lease of the key locks, from the environment.
-fn lease() -> Result<Lease, Failure> {
-    Lease::from_env().map_err(bad)
-}
-
-fn open_store(dir: &std::path::Path) -> Result<Store, Failure> {
-    Store::open(dir).map_err(|e| bad(format!("{}: cannot use as the cache: {e}", dir.display())))
 }
 
 /// Carry out a parsed command line.
@@ -344,71 +173,33 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             threads,
             dry_run,
             limits,
-        } => {
-            let (cfg, p, keys) = load_pipeline(&pipeline)?;
-            let bounds = limits.limits(&artifacts)?;
-            if dry_run {
-                for (s, k) in p.stages.iter().zip(&keys) {
-                    out!("{}: key {k}", s.name());
-                }
-                let threads = threads_or_cores(threads)?;
-                let e = guarded_estimate(&cfg, &pipeline, threads, &bounds, true)?;
-                out!("{e}");
-                return Ok(());
-            }
-            let all_cached = {
-                let store = Store::open_read_only(&artifacts);
-                p.stages
-                    .iter()
-                    .zip(&keys)
-                    .all(|(s, k)| matches!(store.lookup(s.name(), k), Lookup::Valid(_)))
-            };
-            if !all_cached {
-                let t = threads_or_cores(threads)?;
-                guarded_estimate(&cfg, &pipeline, t, &bounds, limits.ignore_limits)?;
-            }
-            let store = open_store(&artifacts)?;
-            let threads = pool(threads)?;
-            let options = RunOptions {
-                force,
-                until,
-                threads,
-                lease: lease()?,
-            };
-            let reports = p
-                .run(&store, &options, |line| note!("{line}"))
-                .map_err(|e| Failure {
-                    code: if e.stage.is_empty() { 2 } else { 1 },
-                    message: e.to_string(),
-                })?;
-            let computed = reports
-                .iter()
-                .filter(|r| r.outcome != Outcome::Cached)
-                .count();
-            for r in &reports {
-                out!("{}: {}", r.stage, r.output.display());
-            }
-            if computed == 0 {
-                out!("nothing to compute: every stage came from the cache");
-            }
-            if reports.iter().any(|r| r.stage == "analysis") {
-                study::draw(&cfg, &study::Outputs::of(&reports), store.root())
-                    .map_err(|message| Failure { code: 1, message })?;
-            }
-            Ok(())
-        }
+        } => crate::studies::run::run_pipeline(
+            &pipeline,
+            &artifacts,
+            until,
+            force,
+            threads,
+            dry_run,
+            &limits.request(),
+        ),
         Command::Study {
             experiment,
             artifacts,
             threads,
             dry_run,
             limits,
-        } => study::run_study(&experiment, &artifacts, threads, dry_run, &limits),
+        } => crate::studies::run::run_study(
+            &experiment,
+            &artifacts,
+            threads,
+            dry_run,
+            &limits.request(),
+        ),
         Command::Figures {
             file,
             artifacts,
             out,
-        } => study::figures(&file, &artifacts, out.as_deref()),
+        } => crate::studies::run::figures(&file, &artifacts, out.as_deref()),
         Command::Vtk {
             pipeline,
             artifacts,

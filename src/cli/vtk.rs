@@ -2,9 +2,9 @@
 //! `figures` does): it finds the stage's artifact by the pipeline's keys, says so if it
 //! is not in the cache, and hands the file to [`crate::report::vtk_export`].
 
-use super::{Failure, cached_output, failed, load_pipeline};
 use crate::report::vtk_export::{Layout, export};
 use crate::stages::scene;
+use crate::studies::pipelines::{Failure, cached_output, failed, load_pipeline};
 use std::path::Path;
 
 /// The stages whose output is a particle file.

@@ -1,6 +1,7 @@
 # expect: beyond what random sequential addition reaches
 # A copy of an early default pipeline (a small 3D suspension scene, gold spheres in
-# water; units SI) with one field made wrong.
+# water; units SI) with one field made wrong: the error must name the file, the line
+# and the field, or the physical reason.
 geometry:
   dims: 3
   diameter: 1.0e-6            # D

@@ -1,6 +1,7 @@
 # expect: dims must be 1, 2 or 3
 # A copy of an early default pipeline (a small 3D suspension scene, gold spheres in
-# water; units SI) with one field made wrong.
+# water; units SI) with one field made wrong: the error must name the file, the line
+# and the field, or the physical reason.
 geometry:
   dims: 4
   diameter: 1.0e-6            # D

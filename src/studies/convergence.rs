@@ -5,10 +5,10 @@
 //! against particle-steps, log-log) let a user read off which scheme reaches a wanted
 //! accuracy at the lowest cost.
 
+use super::sweep::Summary;
 use crate::config::experiment::{Combination, Convergence, Experiment, plain};
 use crate::io::results::{Column, write_results};
 use crate::io::schema::VarSpec;
-use crate::study::Summary;
 use std::fmt::Write as _;
 use std::path::Path;
 

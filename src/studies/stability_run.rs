@@ -6,14 +6,14 @@
 //! but for an analysis that fails where the exact state of the scene does not exist
 //! (past an EOS's limit): that run is recorded as `unanalysed`.
 
-use super::{
-    Failure, cached_output, failed, pipeline_of, record_breakdown, recorded_failure,
-    study::study_dir,
+use super::pipelines::{
+    Failure, cached_output, failed, pipeline_of, record_breakdown, recorded_failure, run_failure,
 };
+use super::run::study_dir;
+use super::stability::{self, Entry, Outcome};
 use crate::config::experiment::{Experiment, Stability};
 use crate::engine::runner::RunOptions;
 use crate::engine::store::Store;
-use crate::stability::{self, Entry, Outcome};
 use std::path::Path;
 
 /// The entry of every run of `exp`, computing what the cache lacks when `compute`
@@ -60,10 +60,7 @@ pub fn entries(
                             && stability::past_eos_limit(&r.config))
                         .then(|| stability::unanalysed(&e.message));
                         let Some(b) = e.breakdown.as_deref().or(unanalysed.as_ref()) else {
-                            return Err(Failure {
-                                code: if e.stage.is_empty() { 2 } else { 1 },
-                                message: format!("{what}: {e}"),
-                            });
+                            return Err(run_failure(&e, Some(&what)));
                         };
                         let path = record_breakdown(store, &p, &keys, &e.stage, b)?;
                         note!("{what}: {} failed ({}): {}", e.stage, b.kind, b.message);

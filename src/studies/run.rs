@@ -1,4 +1,4 @@
-//! `study` and `figures`: run an experiment's sweep through the cache and write its
+//! The `study` and `figures` commands: run an experiment's sweep through the cache and write its
 //! summary and plots; redraw a pipeline's or an experiment's figures from the cache.
 //!
 //! A run whose computation breaks down (the physics: an EOS limit, a NaN, a particle
@@ -8,20 +8,22 @@
 //! exits 1 once everything else is written. Bad input stops it before anything runs
 //! (exit 2), and any other failure (a disk, a corrupt artifact) at once (exit 1).
 
-use super::{
-    Failure, LimitArgs, bad, cached_output, failed, guarded_estimate, open_store, pipeline_of,
-    pool, record_breakdown, recorded_failure, threads_or_cores,
+use super::convergence;
+use super::pipelines::{
+    Failure, LimitRequest, bad, cached_output, failed, guarded_estimate, lease, load_pipeline,
+    open_store, pipeline_of, pool, record_breakdown, recorded_failure, run_failure,
+    threads_or_cores,
 };
+use super::stability_run;
+use super::sweep::{self, RunFiles, RunResult, describe_breakdown};
 use crate::config::experiment::{Experiment, is_experiment, load_experiment};
 use crate::config::{self, PipelineConfig};
-use crate::convergence;
 use crate::engine::key::Key;
-use crate::engine::runner::{Pipeline, RunOptions, StageReport};
+use crate::engine::runner::{Outcome, Pipeline, RunOptions, StageReport};
 use crate::engine::stage::Breakdown;
 use crate::engine::store::{Lookup, Store};
 use crate::report::{Sources, convergence_figures, pipeline_figures, study_figures};
 use crate::stages::registry;
-use crate::study::{self, RunFiles, RunResult, describe_breakdown};
 use std::path::{Path, PathBuf};
 
 /// Where a study's summary and plots go: `<out>/studies/<experiment file stem>/`, a
@@ -57,13 +59,75 @@ pub fn study_dir(out: &Path, experiment: &Path) -> Result<PathBuf, String> {
 /// The file in a study folder that names the experiment it belongs to.
 const OWNER: &str = ".experiment";
 
+/// `mesoshock run PIPELINE`: what the cache lacks of a pipeline, after its estimate is
+/// checked against the machine (all of it said, nothing run, with `dry_run`); then its
+/// figures.
+#[allow(clippy::too_many_arguments)]
+pub fn run_pipeline(
+    pipeline: &Path,
+    artifacts: &Path,
+    until: Option<String>,
+    force: Vec<String>,
+    threads: Option<usize>,
+    dry_run: bool,
+    limits: &LimitRequest,
+) -> Result<(), Failure> {
+    let (cfg, p, keys) = load_pipeline(pipeline)?;
+    let bounds = limits.limits(artifacts)?;
+    if dry_run {
+        for (s, k) in p.stages.iter().zip(&keys) {
+            out!("{}: key {k}", s.name());
+        }
+        let threads = threads_or_cores(threads)?;
+        let e = guarded_estimate(&cfg, pipeline, threads, &bounds, true)?;
+        out!("{e}");
+        return Ok(());
+    }
+    let all_cached = {
+        let store = Store::open_read_only(artifacts);
+        p.stages
+            .iter()
+            .zip(&keys)
+            .all(|(s, k)| matches!(store.lookup(s.name(), k), Lookup::Valid(_)))
+    };
+    if !all_cached {
+        let t = threads_or_cores(threads)?;
+        guarded_estimate(&cfg, pipeline, t, &bounds, limits.ignore_limits)?;
+    }
+    let store = open_store(artifacts)?;
+    let threads = pool(threads)?;
+    let options = RunOptions {
+        force,
+        until,
+        threads,
+        lease: lease()?,
+    };
+    let reports = p
+        .run(&store, &options, |line| note!("{line}"))
+        .map_err(|e| run_failure(&e, None))?;
+    let computed = reports
+        .iter()
+        .filter(|r| r.outcome != Outcome::Cached)
+        .count();
+    for r in &reports {
+        out!("{}: {}", r.stage, r.output.display());
+    }
+    if computed == 0 {
+        out!("nothing to compute: every stage came from the cache");
+    }
+    if reports.iter().any(|r| r.stage == "analysis") {
+        draw(&cfg, &Outputs::of(&reports), store.root()).map_err(failed)?;
+    }
+    Ok(())
+}
+
 /// `mesoshock study EXPERIMENT`.
 pub fn run_study(
     experiment: &Path,
     artifacts: &Path,
     threads: Option<usize>,
     dry_run: bool,
-    limits: &LimitArgs,
+    limits: &LimitRequest,
 ) -> Result<(), Failure> {
     let exp = load_experiment(experiment).map_err(|e| bad(e.to_string()))?;
     guard_study(&exp, artifacts, threads, limits)?;
@@ -88,11 +152,11 @@ pub fn run_study(
     let threads = pool(threads)?;
     let options = RunOptions {
         threads,
-        lease: super::lease()?,
+        lease: lease()?,
         ..RunOptions::default()
     };
     if let Some(st) = &exp.stability {
-        return super::stability::run(&exp, st, &store, &options);
+        return stability_run::run(&exp, st, &store, &options);
     }
     // Every run's pipeline first: bad input stops the study before anything runs.
     let pipelines = exp
@@ -104,10 +168,7 @@ pub fn run_study(
     for (k, (r, (p, keys))) in exp.runs.iter().zip(&pipelines).enumerate() {
         let what = format!("run {}/{}: {}", k + 1, exp.runs.len(), r.describe());
         note!("{what}");
-        let ran = run_one(p, keys, &store, &options).map_err(|f| Failure {
-            message: format!("{what}: {}", f.message),
-            ..f
-        })?;
+        let ran = run_one(p, keys, &store, &options).map_err(|f| f.within(&what))?;
         results.push(match ran {
             Ran::Done(outputs) => {
                 draw(&r.config, &outputs, store.root()).map_err(failed)?;
@@ -139,7 +200,7 @@ fn guard_study(
     exp: &Experiment,
     artifacts: &Path,
     threads: Option<usize>,
-    limits: &LimitArgs,
+    limits: &LimitRequest,
 ) -> Result<(), Failure> {
     let bounds = limits.limits(artifacts)?;
     let threads = threads_or_cores(threads)?;
@@ -208,10 +269,7 @@ fn run_one(
         Ok(reports) => Ok(Ran::Done(Outputs::of(&reports))),
         Err(e) => {
             let Some(b) = e.breakdown.as_deref() else {
-                return Err(Failure {
-                    code: if e.stage.is_empty() { 2 } else { 1 },
-                    message: e.to_string(),
-                });
+                return Err(run_failure(&e, None));
             };
             record_breakdown(store, p, keys, &e.stage, b)?;
             Ok(Ran::Failed(e.stage.clone(), b.clone()))
@@ -224,8 +282,8 @@ fn write_study(
     exp: &Experiment,
     results: &[RunResult],
     out: &Path,
-) -> Result<study::Summary, String> {
-    let summary = study::collect(exp, results)?;
+) -> Result<sweep::Summary, String> {
+    let summary = sweep::collect(exp, results)?;
     let dir = study_dir(out, &exp.file)?;
     summary.write(&dir, &exp.file)?;
     out!("summary: {}", dir.join("summary.csv").display());
@@ -324,7 +382,7 @@ pub fn figures(file: &Path, artifacts: &Path, out: Option<&Path>) -> Result<(), 
     if is_experiment(&text) {
         let exp = load_experiment(file).map_err(|e| bad(e.to_string()))?;
         if let Some(st) = &exp.stability {
-            return super::stability::redraw(&exp, st, &store, out);
+            return stability_run::redraw(&exp, st, &store, out);
         }
         let mut results = vec![];
         for (k, r) in exp.runs.iter().enumerate() {

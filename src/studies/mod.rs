@@ -1,0 +1,14 @@
+//! Studies: what a command runs once its arguments are parsed. One pipeline through
+//! the cache ([`pipelines`]), an experiment's sweep with its summary ([`run`],
+//! [`sweep`]), its convergence tables ([`convergence`]) and stability maps
+//! ([`stability`], [`stability_run`]), and the figures redrawn from the cache. The
+//! command line only parses, calls these and maps a [`Failure`] to its exit code.
+
+pub mod convergence;
+pub mod pipelines;
+pub mod run;
+pub mod stability;
+pub mod stability_run;
+pub mod sweep;
+
+pub use pipelines::Failure;
