@@ -5,6 +5,7 @@ use super::params::{
     PipelineConfig, SchemeKind, SchemeParams, resolve,
 };
 use crate::physics::eos::Eos;
+use crate::physics::kernel::WendlandC2;
 use crate::physics::material::Material;
 use crate::physics::mixture::contact_time;
 
@@ -325,6 +326,37 @@ fn scheme(s: &SchemeParams) -> Result<(), Problem> {
     Ok(())
 }
 
+/// The periodic cross-section must span two kernel supports of the lattice's particles
+/// (the neighbour search finds each neighbour once only then): the same rule the
+/// solver applies at its first step, said here before anything runs. The support is
+/// that of the uncompressed lattice, the largest a particle has (compression shrinks
+/// it).
+fn cross_section_holds_the_kernel(c: &PipelineConfig) -> Result<(), Problem> {
+    let g = &c.geometry;
+    if g.dims < 2 || !(c.impact.smoothing > 0.0) || g.particles_per_diameter == 0 {
+        return Ok(());
+    }
+    let h = c.impact.smoothing * g.diameter / g.particles_per_diameter as f64;
+    let support = match g.dims {
+        2 => WendlandC2::<2>::support(h),
+        _ => WendlandC2::<3>::support(h),
+    };
+    if g.cross_section < 2.0 * support {
+        return fail(
+            "geometry.cross_section",
+            format!(
+                "a periodic cross-section of {} m is less than two kernel supports ({:.3e} m \
+                 at {} particles per D with smoothing {}): widen it, or use more particles per D",
+                num(g.cross_section),
+                2.0 * support,
+                g.particles_per_diameter,
+                num(c.impact.smoothing)
+            ),
+        );
+    }
+    Ok(())
+}
+
 /// Check a parsed configuration.
 pub fn check(c: &PipelineConfig) -> Result<(), Problem> {
     for (k, m) in c.materials.iter().enumerate() {
@@ -378,6 +410,7 @@ pub fn check(c: &PipelineConfig) -> Result<(), Problem> {
             ),
         );
     }
+    cross_section_holds_the_kernel(c)?;
     if !(g.phi.is_finite() && (0.0..=1.0).contains(&g.phi)) {
         return fail(
             "geometry.phi",
