@@ -296,3 +296,25 @@ pub const FRAGMENTS_AHEAD: VarSpec<'static> = VarSpec {
     units: "1",
     long_name: "mean number of connected groups of its particles an inclusion ahead of the front forms",
 };
+
+/// Analysis: share of the metal particles behind the front with no fluid neighbour.
+pub const INTERIOR_METAL_BEHIND: VarSpec<'static> = VarSpec {
+    name: "interior_metal_share_behind",
+    units: "1",
+    long_name: "share of the metal particles behind the front with no fluid within 1.5 lattice spacings",
+};
+
+/// Analysis: the same ahead of the front.
+pub const INTERIOR_METAL_AHEAD: VarSpec<'static> = VarSpec {
+    name: "interior_metal_share_ahead",
+    units: "1",
+    long_name: "share of the metal particles ahead of the front with no fluid within 1.5 lattice spacings",
+};
+
+/// Analysis: 1 where the relaxation lengths are resolution-limited (almost none of the
+/// gold behind the front is away from the water: sheets at most two particles thick).
+pub const RESOLUTION_LIMITED: VarSpec<'static> = VarSpec {
+    name: "resolution_limited",
+    units: "1",
+    long_name: "1 where under 5 % of the metal behind the front has no fluid within 1.5 lattice spacings (sheets at most two particles thick), so the relaxation lengths are resolution-limited",
+};

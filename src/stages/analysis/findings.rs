@@ -48,6 +48,13 @@ impl SnapshotResult {
         }
     }
 
+    /// Whether its relaxation lengths are resolution-limited: the gold behind the front
+    /// behind the front has less than [`super::integrity::RESOLVED_INTERIOR`] of its
+    /// particles away from the fluid (at most two particles thick).
+    pub fn resolution_limited(&self) -> bool {
+        self.integrity[0].interior < super::integrity::RESOLVED_INTERIOR
+    }
+
     /// The longest relaxation length, in D (0 before the front is in the suspension).
     pub fn zone(&self) -> f64 {
         self.lengths.iter().copied().fold(0.0, f64::max)

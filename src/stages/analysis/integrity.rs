@@ -30,6 +30,9 @@ pub struct Integrity {
     pub metal_share: f64,
     /// Share of them with at most `few` metal neighbours.
     pub isolated: f64,
+    /// Share of them with no fluid neighbour (and at least one neighbour): the gold
+    /// more than the radius from the fluid.
+    pub interior: f64,
     /// Inclusions with particles in the region.
     pub inclusions: usize,
     /// Mean number of fragments those inclusions form within the region.
@@ -55,6 +58,7 @@ impl Integrity {
             metal: 0,
             metal_share: f64::NAN,
             isolated: f64::NAN,
+            interior: f64::NAN,
             inclusions: 0,
             fragments: f64::NAN,
         }
@@ -125,6 +129,10 @@ pub fn measure<const D: usize>(
         })
         .sum();
     let isolated = counted.iter().filter(|&&i| metal[i] <= few).count();
+    let interior = counted
+        .iter()
+        .filter(|&&i| all[i] > 0 && metal[i] == all[i])
+        .count();
     let mut groups: Vec<(u32, usize)> = counted
         .iter()
         .map(|&i| (owner[i], root(&mut parent, i)))
@@ -138,10 +146,20 @@ pub fn measure<const D: usize>(
         metal: counted.len(),
         metal_share: share / m,
         isolated: isolated as f64 / m,
+        interior: interior as f64 / m,
         inclusions: inclusions.len(),
         fragments: groups.len() as f64 / inclusions.len() as f64,
     })
 }
+
+/// Below this share of interior gold behind the front (metal particles with no fluid
+/// within the neighbour radius, [`Integrity::interior`]) a relaxation length is
+/// resolution-limited: almost all of the gold lies within 1.5 lattice spacings of the
+/// water, so the deformed spheres are sheets and filaments at most two particles thick
+/// (a flat sheet two layers thick has no interior particle; an intact sphere at 5
+/// particles per D has about a tenth of its particles inside, at 15 per D half), and
+/// how the water flows past them is set by the lattice more than by their shape.
+pub const RESOLVED_INTERIOR: f64 = 0.05;
 
 #[cfg(test)]
 mod tests {
@@ -190,6 +208,28 @@ mod tests {
         assert_eq!(r.metal, 64);
         assert!((r.metal_share - 4.0 / 9.0).abs() < 1e-12, "{r:?}");
         assert_eq!((r.isolated, r.fragments), (0.0, 1.0));
+    }
+
+    /// Slabs 1 to 4 layers thick on the periodic lattice: only their layers with metal
+    /// on both sides are interior, none for one or two layers.
+    #[test]
+    fn interior_counts_the_layers_with_metal_on_both_sides() {
+        let (x, d) = lattice(10);
+        for n in 1..=4_usize {
+            let owner: Vec<u32> = x
+                .iter()
+                .map(|p| {
+                    if p[0] >= 3.0 && p[0] < 3.0 + n as f64 {
+                        0
+                    } else {
+                        NO_INCLUSION
+                    }
+                })
+                .collect();
+            let r = run(&x, &owner, &d);
+            let expected = n.saturating_sub(2) as f64 / n as f64;
+            assert!((r.interior - expected).abs() < 1e-12, "{n} layers: {r:?}");
+        }
     }
 
     /// One line of metal: 2 of 18 neighbours; each particle has 2 metal neighbours, so

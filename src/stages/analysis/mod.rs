@@ -135,7 +135,9 @@ impl Stage for AnalysisStage {
         //    behind its first bin above the threshold (it was: when that bin was the
         //    first looked at), and a window scene's particles not in the window at a
         //    snapshot are left out of every measure.
-        9
+        // 10: the share of interior gold (no fluid neighbour) either side of the front,
+        //    and the resolution-limited flag where it is under 5 % behind.
+        10
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");

@@ -48,6 +48,10 @@ impl AnalysisStage {
                 }
                 numbers.push(("aspect_ratio_behind".into(), s.shape_behind));
                 numbers.push(("aspect_ratio_ahead".into(), s.shape_ahead));
+                numbers.push((
+                    "reference_resolution_limited".into(),
+                    s.resolution_limited() as u8 as f64,
+                ));
             }
         }
         for (thr, z) in thresholds.iter().zip(spreads) {
@@ -86,6 +90,12 @@ impl AnalysisStage {
             (schema::ISOLATED_METAL_AHEAD, measure(1, |i| i.isolated)),
             (schema::FRAGMENTS_BEHIND, measure(0, |i| i.fragments)),
             (schema::FRAGMENTS_AHEAD, measure(1, |i| i.fragments)),
+            (schema::INTERIOR_METAL_BEHIND, measure(0, |i| i.interior)),
+            (schema::INTERIOR_METAL_AHEAD, measure(1, |i| i.interior)),
+            (
+                schema::RESOLUTION_LIMITED,
+                per(&|s| s.resolution_limited() as u8 as f64),
+            ),
         ];
         let lengths: Vec<f64> = f.snapshots.iter().flat_map(|s| s.lengths.clone()).collect();
         let at_least: Vec<f64> = f
@@ -228,7 +238,7 @@ pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
             line += &format!(
                 ", {}, aspect behind {:.3} ahead {:.3}, metal share of metal neighbours \
                  behind {:.2} ahead {:.2}, isolated {:.2} / {:.2}, fragments an inclusion \
-                 {:.2} / {:.2}",
+                 {:.2} / {:.2}, interior {:.2} / {:.2}",
                 lengths.join(", "),
                 s.shape_behind,
                 s.shape_ahead,
@@ -237,8 +247,13 @@ pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
                 b.isolated,
                 a.isolated,
                 b.fragments,
-                a.fragments
+                a.fragments,
+                b.interior,
+                a.interior
             );
+            if s.resolution_limited() {
+                line += " [resolution-limited]";
+            }
         }
         if s.reflected {
             line += " [after reflection]";
