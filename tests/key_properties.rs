@@ -1,15 +1,75 @@
 //! The cache key changes with every parameter that changes a stage's output, and with
-//! nothing else: every leaf of the default pipeline is perturbed in turn (numbers
-//! nudged, integers incremented, booleans flipped, enum names swapped), and the keys of
-//! the stage that owns it and of every stage below change while those above do not;
-//! reordering keys, respelling numbers and run options change nothing.
+//! nothing else: every leaf of every stage's section (geometry, relax, impact, average,
+//! analysis) of the default pipeline, and of the files that set what it leaves at its
+//! defaults, is perturbed in turn (numbers nudged, integers incremented, booleans
+//! flipped, enum names swapped), and the keys of the stage that owns it and of every
+//! stage after it change while those before it do not; every field of every section
+//! is reached; reordering keys, respelling numbers and run options change nothing.
 
 use mesoshock::config::{self, PipelineConfig};
 use mesoshock::stages::registry;
 use serde_yaml::Value;
+use std::collections::BTreeMap;
 use std::path::Path;
 
-const STAGES: [&str; 3] = ["geometry", "relax", "impact"];
+/// The stages in pipeline order; each is also the name of its section of the file.
+const STAGES: [&str; 5] = ["geometry", "relax", "impact", "average", "analysis"];
+
+/// The files whose every leaf is perturbed: the default pipeline, and files that set
+/// the fields it leaves out at their defaults (a field at its default may be left out
+/// of the serialised form, so that older files keep their keys): paper.yaml sets
+/// impact.smoothing, impact.scheme.energy, impact.snapshots_from_contact and
+/// impact.series_count, paper-window.yaml geometry.window, and the Sod file
+/// geometry.initial.
+const FILES: [&str; 4] = [
+    "pipeline.yaml",
+    "experiments/paper.yaml",
+    "experiments/paper-window.yaml",
+    "experiments/validation/sod.yaml",
+];
+
+/// Every field of every stage's section that the perturbation must reach in one of
+/// [`FILES`] (sequence elements as `[]`). Not here: geometry.fluid and geometry.metal
+/// (another material is another scene: `key_ignores_order_spelling_and_run_options`
+/// checks that every key changes), impact.scheme's kind and Monaghan options
+/// (`scheme_options_key_impact_only_and_defaults_key_as_absent`), and
+/// impact.checkpoint_interval, a run option that changes no key.
+const FIELDS: &[&str] = &[
+    "geometry.dims",
+    "geometry.diameter",
+    "geometry.particles_per_diameter",
+    "geometry.fluid_length",
+    "geometry.suspension_length",
+    "geometry.cross_section",
+    "geometry.phi",
+    "geometry.seed",
+    "geometry.initial.fluid.rho",
+    "geometry.initial.fluid.p",
+    "geometry.initial.suspension.rho",
+    "geometry.initial.suspension.p",
+    "geometry.window.fluid",
+    "geometry.window.ahead",
+    "geometry.window.behind",
+    "relax.p0",
+    "relax.tolerance",
+    "relax.max_steps",
+    "relax.damping",
+    "impact.v0",
+    "impact.t_end",
+    "impact.snapshots[]",
+    "impact.snapshots_from_contact",
+    "impact.cfl",
+    "impact.smoothing",
+    "impact.scheme.order",
+    "impact.scheme.limiter",
+    "impact.scheme.shock_switch",
+    "impact.scheme.energy",
+    "impact.series_count",
+    "impact.series_bin_width",
+    "average.bin_width",
+    "analysis.thresholds[]",
+    "analysis.margin",
+];
 
 fn keys(c: &PipelineConfig) -> Vec<String> {
     registry::pipeline(c)
@@ -21,10 +81,18 @@ fn keys(c: &PipelineConfig) -> Vec<String> {
         .collect()
 }
 
+fn read(file: &str) -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(file)).unwrap()
+}
+
+/// The text of pipeline.yaml and its parsed configuration as a YAML value.
 fn default_value() -> (String, Value) {
-    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("pipeline.yaml"))
-        .unwrap();
-    let cfg = config::parse(&text, Path::new("pipeline.yaml")).unwrap();
+    value_of("pipeline.yaml")
+}
+
+fn value_of(file: &str) -> (String, Value) {
+    let text = read(file);
+    let cfg = config::parse(&text, Path::new(file)).unwrap();
     (text, serde_yaml::to_value(&cfg).unwrap())
 }
 
@@ -49,6 +117,23 @@ fn leaves(v: &Value, path: Vec<Value>, out: &mut Vec<Vec<Value>>) {
     }
 }
 
+/// A leaf's field name: `impact.scheme.order`, `analysis.thresholds[]`.
+fn field(path: &[Value]) -> String {
+    let mut out = String::new();
+    for k in path {
+        match k {
+            Value::Number(_) => out.push_str("[]"),
+            k => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(k.as_str().unwrap());
+            }
+        }
+    }
+    out
+}
+
 fn get_mut<'a>(v: &'a mut Value, path: &[Value]) -> &'a mut Value {
     path.iter().fold(v, |v, k| match (v, k) {
         (Value::Mapping(m), k) => m.get_mut(k).unwrap(),
@@ -57,66 +142,107 @@ fn get_mut<'a>(v: &'a mut Value, path: &[Value]) -> &'a mut Value {
     })
 }
 
-fn perturbed(leaf: &Value) -> Option<Value> {
-    Some(match leaf {
-        Value::Number(n) if n.is_u64() => Value::Number((n.as_u64().unwrap() + 1).into()),
+/// The perturbations of a leaf, tried in turn until one gives a valid file: an integer
+/// one up (or one down: dims 3 has no 4), a number nudged, a boolean flipped, an enum
+/// name swapped.
+fn perturbed(leaf: &Value) -> Vec<Value> {
+    match leaf {
+        Value::Number(n) if n.is_u64() => {
+            let k = n.as_u64().unwrap();
+            let mut out = vec![Value::Number((k + 1).into())];
+            if k > 0 {
+                out.push(Value::Number((k - 1).into()));
+            }
+            out
+        }
         Value::Number(n) => {
             let x = n.as_f64().unwrap();
-            Value::Number((x * (1.0 + 1e-9) + 1e-15).into())
+            vec![Value::Number((x * (1.0 + 1e-9) + 1e-15).into())]
         }
-        Value::Bool(b) => Value::Bool(!b),
-        Value::String(s) => Value::String(
+        Value::Bool(b) => vec![Value::Bool(!b)],
+        Value::String(s) => vec![Value::String(
             match s.as_str() {
                 "first" => "second",
                 "second" => "first",
                 "minmod" => "van_leer",
-                "water" | "gold" => return None, // swapping materials is a new scene, checked below
+                "van_leer" => "minmod",
+                "star" => "centred",
+                "centred" => "star",
+                // Swapping materials is a new scene, checked below.
+                "water" | "gold" | "sod-gas" => return vec![],
                 other => panic!("no perturbation for '{other}'"),
             }
             .into(),
-        ),
-        _ => return None,
-    })
+        )],
+        _ => vec![],
+    }
 }
 
 #[test]
 fn every_parameter_changes_its_stage_and_everything_below() {
-    let (_, base) = default_value();
-    let base_cfg: PipelineConfig = serde_yaml::from_value(base.clone()).unwrap();
-    let base_keys = keys(&base_cfg);
-    let mut paths = vec![];
-    leaves(&base, vec![], &mut paths);
-    let mut checked = 0;
-    for path in paths {
-        let section = path[0].as_str().unwrap();
-        let Some(owner) = STAGES.iter().position(|s| *s == section) else {
-            continue; // average and analysis have no stage yet
-        };
-        let mut v = base.clone();
-        let leaf = get_mut(&mut v, &path);
-        let Some(new) = perturbed(leaf) else { continue };
-        *leaf = new;
-        let Ok(cfg) = serde_yaml::from_value::<PipelineConfig>(v) else {
-            continue;
-        };
-        let text = serde_yaml::to_string(&cfg).unwrap();
-        if config::parse(&text, Path::new("perturbed.yaml")).is_err() {
-            continue; // out of range: the validator's job, not the key's
-        }
-        let k = keys(&cfg);
-        for (i, stage) in STAGES.iter().enumerate() {
-            if i < owner {
-                assert_eq!(k[i], base_keys[i], "{path:?} changed the {stage} key");
-            } else {
-                assert_ne!(
-                    k[i], base_keys[i],
-                    "{path:?} left the {stage} key unchanged"
+    let mut checked: BTreeMap<String, usize> = BTreeMap::new();
+    for file in FILES {
+        let (_, base) = value_of(file);
+        let base_cfg: PipelineConfig = serde_yaml::from_value(base.clone()).unwrap();
+        let base_keys = keys(&base_cfg);
+        assert_eq!(base_keys.len(), STAGES.len(), "{file}");
+        let mut paths = vec![];
+        leaves(&base, vec![], &mut paths);
+        for path in paths {
+            let section = path[0].as_str().unwrap();
+            let Some(owner) = STAGES.iter().position(|s| *s == section) else {
+                // materials: a material enters the keys where the scene uses it
+                // (another metal is checked below).
+                assert_eq!(
+                    section, "materials",
+                    "{file}: section {section} has no stage"
                 );
+                continue;
+            };
+            // The first perturbation that gives a valid file (out of range is the
+            // validator's job, not the key's).
+            let leaf = path.iter().fold(&base, |v, k| match k {
+                Value::Number(i) => &v[i.as_u64().unwrap() as usize],
+                k => &v[k],
+            });
+            let cfg = perturbed(leaf).into_iter().find_map(|new| {
+                let mut v = base.clone();
+                *get_mut(&mut v, &path) = new;
+                let cfg = serde_yaml::from_value::<PipelineConfig>(v).ok()?;
+                let text = serde_yaml::to_string(&cfg).unwrap();
+                config::parse(&text, Path::new("perturbed.yaml")).ok()
+            });
+            let Some(cfg) = cfg else { continue };
+            let k = keys(&cfg);
+            for (i, stage) in STAGES.iter().enumerate() {
+                if i < owner {
+                    assert_eq!(
+                        k[i], base_keys[i],
+                        "{file}: {path:?} changed the {stage} key"
+                    );
+                } else {
+                    assert_ne!(
+                        k[i], base_keys[i],
+                        "{file}: {path:?} left the {stage} key unchanged"
+                    );
+                }
             }
+            *checked.entry(field(&path)).or_default() += 1;
         }
-        checked += 1;
     }
-    assert!(checked >= 15, "only {checked} parameters checked");
+    println!("checked: {checked:?}");
+    let missing: Vec<&str> = FIELDS
+        .iter()
+        .copied()
+        .filter(|f| !checked.contains_key(*f))
+        .collect();
+    assert!(missing.is_empty(), "fields never checked: {missing:?}");
+    for stage in STAGES {
+        assert!(
+            checked.keys().any(|f| f.starts_with(&format!("{stage}."))),
+            "no field of {stage} checked"
+        );
+    }
 }
 
 #[test]
