@@ -160,14 +160,16 @@ fn wall_reflection_holds_for_scheme_options() {
     }
 }
 
-/// Known short: second order with van Leer and no shock switch gives +1.21 %
-/// (12.469 GPa; with the switch, the default, +0.69 %). The sharper
+/// A known limit (docs/validation.md, "Known limits"): second order with van Leer and
+/// no shock switch gives +1.21 % on the wall-shock pressure (12.469 GPa; with the
+/// switch, the default, +0.69 %), above the 1 % the other options meet. The sharper
 /// front leaves the integrated density 0.45 % above the particle spacing (second order
 /// with minmod: 1484.1 against 1477.5 kg/m3 from the spacing), because the pair weights
-/// differ between the two sides of a particle inside the front.
+/// differ between the two sides of a particle inside the front. The test asserts the
+/// limit as it stands, between 1.0 % and 1.5 % (measured +1.21 %): a fix (below 1 %) or
+/// a regression (above 1.5 %) fails it, and either must update docs/validation.md.
 #[test]
-#[ignore = "second order, van Leer, no shock switch: +1.21 % on the wall-shock pressure"]
-fn wall_reflection_holds_for_van_leer() {
+fn van_leer_without_the_shock_switch_is_known_to_miss_the_wall_pressure_by_1_2_percent() {
     use mesoshock::sph::scheme::{Limiter, Order};
     use mesoshock::sph::solver::Integrator;
     let (exact, _) = wall_reflection(&Material::water(), 2000.0).unwrap();
@@ -178,9 +180,17 @@ fn wall_reflection_holds_for_van_leer() {
         false,
         Integrator::SspRk2,
     );
+    let d = p / exact.p - 1.0;
     println!(
-        "second/van Leer: P {p:.4e} ({:+.2} %)",
-        100.0 * (p / exact.p - 1.0)
+        "second/van Leer, no switch: P {p:.5e} ({:+.3} %)",
+        100.0 * d
     );
-    assert!(rel(p, exact.p) < 0.01, "P {p}");
+    assert!(
+        (0.010..0.015).contains(&d),
+        "second order, van Leer, no shock switch: the wall-shock pressure is {:+.3} % from \
+         the Hugoniot, outside the known limit of +1.0 to +1.5 % (measured +1.21 %): {} \
+         update docs/validation.md (Known limits) and this test",
+        100.0 * d,
+        if d < 0.010 { "fixed?" } else { "a regression?" }
+    );
 }

@@ -13,15 +13,32 @@ use std::process::Command;
 /// (kept alive with the result) and the analysis output. The printed report must hold
 /// the comparison table (and `extra`, where given).
 fn run(name: &str, extra: &str) -> (tempfile::TempDir, PathBuf) {
-    let file = Path::new(env!("CARGO_MANIFEST_DIR"))
+    run_edited(name, extra, |text| text.to_string())
+}
+
+/// [`run`] on the file as `edit` changes it (written beside the cache).
+fn run_edited(
+    name: &str,
+    extra: &str,
+    edit: impl Fn(&str) -> String,
+) -> (tempfile::TempDir, PathBuf) {
+    let original = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("experiments/validation")
         .join(format!("{name}.yaml"));
-    let text = std::fs::read_to_string(&file).unwrap();
+    let text = std::fs::read_to_string(&original).unwrap();
     assert!(
         text.starts_with('#') && text.to_lowercase().contains("exact"),
         "{name}: the header must say what exact solution it checks"
     );
     let dir = tempfile::tempdir().unwrap();
+    let edited = edit(&text);
+    let file = if edited == text {
+        original
+    } else {
+        let f = dir.path().join(format!("{name}.yaml"));
+        std::fs::write(&f, edited).unwrap();
+        f
+    };
     let out = Command::new(env!("CARGO_BIN_EXE_mesoshock"))
         .arg("run")
         .arg(&file)
@@ -213,21 +230,51 @@ fn noh() {
     no_suspension_results(&a);
 }
 
-/// Known short: the Noh plateau comes out 5.4 % dense and 5.4 % over pressure (4.216
-/// and 1.405 against 4 and 4/3) at every resolution (200, 400 and 800 particles give
-/// 4.2160 alike; second order 4.27). The particles' spacing there gives exactly 4.000
-/// (mass over spacing), and the shock speed is right: the density the continuity
-/// equation integrates through the 4 : 1 front exceeds the geometric one by a fixed
-/// factor, and the energy per mass is exact (1/2), so the EOS pressure carries the
-/// same factor, while the forces (P times the smaller SPH volumes) balance the exact
-/// momentum flux. Water (1.48 : 1) and gold (1.79 : 1) show no such bias (below
-/// 0.15 %), so it grows with the compression ratio.
+/// A known limit (docs/validation.md, "Known limits"): the Noh plateau comes out 5.4 %
+/// dense and 5.4 % over pressure (4.216 and 1.405 against 4 and 4/3) at every
+/// resolution, while the shock speed is right. The particles' spacing there gives
+/// exactly 4.000 (mass over spacing): the density the continuity equation integrates
+/// through the 4 : 1 front exceeds the geometric one by a fixed factor, and the energy
+/// per mass is exact (1/2), so the EOS pressure carries the same factor, while the
+/// forces (P times the smaller SPH volumes) balance the exact momentum flux. Water
+/// (1.48 : 1) and gold (1.79 : 1) show no such bias (below 0.15 %), so it grows with
+/// the compression ratio. The test asserts the limit as it stands, at 200, 400 and
+/// 800 particles (particles_per_diameter 2, 4, 8): density and pressure between
+/// +5.2 % and +5.6 % (measured: density +5.44, +5.40, +5.40 %, pressure +5.40 % at
+/// each), the shock speed within the 1 % of `noh` (measured +0.26, +0.11, -0.13 %). A
+/// fix or a regression fails it, and either must update docs/validation.md.
 #[test]
-#[ignore = "Noh plateau +5.4 % in density and pressure at every resolution"]
-fn noh_plateau() {
-    let (_dir, a) = run("noh", "L1 error against the exact solution");
-    agrees(&a, "fluid_density", 0.02);
-    agrees(&a, "fluid_pressure", 0.02);
+fn noh_plateau_is_known_short() {
+    for n in [2, 4, 8] {
+        let (_dir, a) = run_edited("noh", "L1 error against the exact solution", |t| {
+            t.replace(
+                "particles_per_diameter: 4",
+                &format!("particles_per_diameter: {n}"),
+            )
+        });
+        println!("{} particles:", 100 * n);
+        agrees(&a, "fluid_shock_speed", 0.01);
+        for name in ["fluid_density", "fluid_pressure"] {
+            let diff = number(&a, &format!("{name}_relative_difference"));
+            println!(
+                "{name}: {:+.4} % (known limit +5.2 to +5.6 %)",
+                100.0 * diff
+            );
+            assert!(
+                (0.052..0.056).contains(&diff),
+                "Noh at {} particles: {name} {:+.3} % from exact, outside the known limit \
+                 of +5.2 to +5.6 % (measured +5.40 to +5.44 %): {} update docs/validation.md (Known \
+                 limits) and this test",
+                100 * n,
+                100.0 * diff,
+                if diff < 0.052 {
+                    "fixed?"
+                } else {
+                    "a regression?"
+                }
+            );
+        }
+    }
 }
 
 /// Sod: the star pressure and velocity and both star densities are means over more
