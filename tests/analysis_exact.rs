@@ -36,14 +36,20 @@ fn run_scene(text: &str) -> (tempfile::TempDir, PathBuf) {
 fn analysis_of_a_1d_run_matches_the_hugoniot_in_the_water() {
     let (_dir, analysis) = run_scene(SCENE);
     let analysis = &analysis;
+    // The plateau is a mean over more than 50 particles and the speed a fit over the
+    // fronts: 1 % each (measured: P +0.139 %, speed +0.116 %), and for the density,
+    // measured +0.033 %, max(3 x measured, 0.05 %) rounded up to 0.01 %.
     for (name, tolerance) in [
         ("fluid_pressure", 0.01),
-        ("fluid_density", 0.01),
+        ("fluid_density", 1.1e-3),
         ("fluid_shock_speed", 0.01),
     ] {
         let sim = read_number(analysis, &format!("{name}_simulated")).unwrap();
         let exact = read_number(analysis, &format!("{name}_exact")).unwrap();
-        println!("{name}: simulated {sim:.6e}, exact {exact:.6e}");
+        println!(
+            "{name}: simulated {sim:.6e}, exact {exact:.6e} ({:+.4} %)",
+            100.0 * (sim / exact - 1.0)
+        );
         assert!(
             (sim - exact).abs() < tolerance * exact,
             "{name}: {sim} against {exact}"
@@ -66,15 +72,31 @@ fn analysis_of_a_1d_run_matches_the_hugoniot_in_the_water() {
             assert!((front[k] - exact[k]).abs() < 0.1e-6, "t = {}", t[k]);
         }
     }
-    for name in [
-        "mixture_shock_speed",
-        "mixture_pressure",
-        "metal_fraction_behind",
+    // The suspension's results. Exact: the equilibrium mixture's Hugoniot at phi = 0.3
+    // (physics::mixture, `gold_water_phi_0_3_at_2000`), to the printed digits. The
+    // simulated ones are of gold layers, not of an equilibrium mixture, so they are no
+    // measure against those (the fitted speed, over the snapshots after the contact,
+    // follows the layers, not a shock); they are pinned at the values measured, to
+    // max(3 x 0, 0.05 %): the run is deterministic, so any change is a change of the
+    // code, and must show here.
+    for (name, simulated, exact) in [
+        ("mixture_shock_speed", -1.184453e2, 1328.504576),
+        ("mixture_pressure", 3.318273e10, 2.371655e10),
+        ("metal_fraction_behind", 1.0, 0.3489127),
     ] {
+        let sim = read_number(analysis, &format!("{name}_simulated")).unwrap();
+        let ex = read_number(analysis, &format!("{name}_exact")).unwrap();
         println!(
-            "{name}: simulated {:.5e}, exact {:.5e} (layers, not an equilibrium mixture)",
-            read_number(analysis, &format!("{name}_simulated")).unwrap(),
-            read_number(analysis, &format!("{name}_exact")).unwrap()
+            "{name}: simulated {sim:.6e}, exact {ex:.6e} (layers, not an equilibrium mixture)"
+        );
+        assert!(
+            (ex / exact - 1.0).abs() < 1e-6,
+            "{name}: exact {ex}, the mixture Hugoniot gives {exact}"
+        );
+        assert!(
+            (sim / simulated - 1.0).abs() < 5e-4,
+            "{name}: simulated {sim}, measured before {simulated}: if the change is meant, \
+             update this value and docs/validation.md"
         );
     }
 }

@@ -36,84 +36,88 @@ const FORMS: [MonaghanForm; 2] = [MonaghanForm::Volume, MonaghanForm::Standard];
 
 /// Water at 2000 m/s onto the fixed wall, 400 particles (tests/exact_wall.rs's scene):
 /// exact P = 12.32 GPa, rho = 1480.8 kg/m3, wall-frame shock speed 4160 m/s
-/// (docs/validation.md; the method's validation step 2). Both weightings, and contact SPH on the same
-/// particles for reference, each within 1 %, the bar contact SPH's own test sets.
-/// Where that comes from: a conservative scheme's steady plateau satisfies the
-/// Rankine-Hugoniot conditions whatever its dissipation, as long as the density it
-/// integrates is the one the particle spacing gives; what is left is the continuity
-/// equation's drift from the spacing inside the front (measured +0.05 % in rho for the
-/// volume form, 0.00 % for the standard form), which P amplifies by d ln P / d ln rho,
-/// about 3 here (measured +0.16 %). Front speed: least squares over five samples.
+/// (docs/validation.md; the method's validation step 2). Both weightings, and contact
+/// SPH on the same particles for reference, each within 1 %, the bar contact SPH's own
+/// test sets, or, where 1 % is 20 or more times the measured difference,
+/// max(3 x measured, 0.05 %) rounded up to 0.01 % (the runs are deterministic; the
+/// measured values stand beside the tolerances). Where 1 % comes from: a conservative
+/// scheme's steady plateau satisfies the Rankine-Hugoniot conditions whatever its
+/// dissipation, as long as the density it integrates is the one the particle spacing
+/// gives; what is left is the continuity equation's drift from the spacing inside the
+/// front (measured +0.04 % in rho for the volume form, 0.00 % for the standard form),
+/// which P amplifies by d ln P / d ln rho, about 3 here (measured +0.16 %). Front speed:
+/// least squares over five samples.
 #[test]
 fn monaghan_water_wall_reflection_matches_hugoniot_1d() {
-    let contact = wall_impact::<1>(Material::water(), 2000.0, 400, 1, first_order());
-    let mut runs = vec![("contact".to_string(), contact)];
-    for form in FORMS {
-        let r = wall_impact::<1>(Material::water(), 2000.0, 400, 1, monaghan_form(form));
-        runs.push((format!("monaghan {form:?}"), r));
-    }
-    for (name, r) in &runs {
-        println!(
-            "1D water, {name}: P {:.5e} ({:+.3} %), rho {:.3} ({:+.3} %), speed {:.2} ({:+.3} %)",
-            r.p,
-            100.0 * (r.p / 12.32e9 - 1.0),
-            r.rho,
-            100.0 * (r.rho / 1480.8 - 1.0),
-            r.speed,
-            100.0 * (r.speed / 4160.0 - 1.0)
+    let water = Material::water();
+    let contact = wall_impact::<1>(water.clone(), 2000.0, 400, 1, first_order());
+    // Measured: P +0.139 %, rho +0.033 %, speed +0.026 % (tests/exact_wall.rs).
+    assert_wall_state("contact", &contact, &water, 2000.0, [0.01, 1e-3, 8e-4]);
+    // Measured: volume form P +0.157 %, rho +0.039 %, speed +0.032 %; standard form
+    // P +0.002 %, rho +0.0005 %, speed +0.0005 %.
+    for (form, tolerances) in [
+        (MonaghanForm::Volume, [0.01, 1.2e-3, 1e-3]),
+        (MonaghanForm::Standard, [5e-4, 5e-4, 5e-4]),
+    ] {
+        let r = wall_impact::<1>(water.clone(), 2000.0, 400, 1, monaghan_form(form));
+        assert_wall_state(
+            &format!("monaghan {form:?}"),
+            &r,
+            &water,
+            2000.0,
+            tolerances,
         );
-        assert!(rel(r.p, 12.32e9) < 0.01, "{name}: P {}", r.p);
-        assert!(rel(r.rho, 1480.8) < 0.01, "{name}: rho {}", r.rho);
-        assert!(rel(r.speed, 4160.0) < 0.01, "{name}: speed {}", r.speed);
     }
 }
 
 /// Water at 1000 m/s onto gold (19.3 times denser, 19.3 times heavier particles): the
 /// contact velocity and pressure from the Hugoniot intersection (physics::hugoniot),
-/// within 2 % as contact SPH's test in tests/exact_wall.rs asks, for both weightings.
+/// within 2 % as contact SPH's test in tests/exact_wall.rs asked, or max(3 x measured,
+/// 0.05 %) where 2 % is 20 or more times the measured difference, for both weightings.
+/// Measured: volume form u* +0.0005 %, P* +0.024 %; standard form u* -0.011 %, P*
+/// -0.529 %.
 #[test]
 fn monaghan_water_onto_gold_matches_impedance_match() {
     let (u_exact, p_exact) =
         impedance_match(&Material::water(), 1000.0, &Material::gold(), 0.0).unwrap();
-    for form in FORMS {
+    for (form, [tol_u, tol_p]) in [
+        (MonaghanForm::Volume, [5e-4, 8e-4]),
+        (MonaghanForm::Standard, [5e-4, 0.02]),
+    ] {
         let (u, p) = water_onto_gold(monaghan_form(form));
-        println!(
-            "water->gold, monaghan {form:?}: u* {u:.2} ({:+.3} %), P* {p:.5e} ({:+.3} %) \
-             (exact {u_exact:.2}, {p_exact:.5e})",
-            100.0 * (u / u_exact - 1.0),
-            100.0 * (p / p_exact - 1.0)
+        assert_close(
+            &format!("water->gold, monaghan {form:?}: u*"),
+            u,
+            u_exact,
+            tol_u,
         );
-        assert!(rel(u, u_exact) < 0.02, "{form:?}: u {u}");
-        assert!(rel(p, p_exact) < 0.02, "{form:?}: P {p}");
+        assert_close(
+            &format!("water->gold, monaghan {form:?}: P*"),
+            p,
+            p_exact,
+            tol_p,
+        );
     }
 }
 
 /// Sod's tube on the equal-spacing lattice of tests/sod_noh.rs (the same particles as
-/// contact SPH): the L1 errors of rho, u and P fall with each doubling; the observed
-/// orders are printed, with contact SPH's first-order errors beside them. Expected:
-/// below 1, since the shock and the contact are spread over a fixed number of
-/// particles.
+/// contact SPH): the L1 errors of rho, u and P fall with each doubling at an observed
+/// order above a bound, 0.8 times the lowest measured order rounded down to 0.01
+/// (measured, 100 -> 200 -> 400 particles: rho 0.933, 0.939, u 0.927, 0.985, P 0.946,
+/// 0.949); contact SPH's first-order errors are printed beside them. Expected: below
+/// 1, since the shock and the contact are spread over a fixed number of particles.
 #[test]
 fn monaghan_sod_l1_errors_fall_with_resolution() {
     let ns = [100, 200, 400];
     let errs = ns.map(|n| sod_errors(n, monaghan()));
     let contact = ns.map(|n| sod_errors(n, first_order()));
     for (k, var) in ["rho", "u", "P"].iter().enumerate() {
-        let (e1, e2, e3) = (errs[0][k], errs[1][k], errs[2][k]);
         println!(
-            "Sod monaghan {var}: L1 {e1:.4e} {e2:.4e} {e3:.4e}; observed order {:.2}, {:.2} \
-             (contact first order: {:.4e} {:.4e} {:.4e})",
-            (e1 / e2).log2(),
-            (e2 / e3).log2(),
-            contact[0][k],
-            contact[1][k],
-            contact[2][k]
-        );
-        assert!(
-            e2 < e1 && e3 < e2,
-            "Sod monaghan {var}: errors do not fall: {e1} {e2} {e3}"
+            "Sod contact first order {var}: L1 {:.4e} {:.4e} {:.4e}",
+            contact[0][k], contact[1][k], contact[2][k]
         );
     }
+    assert_orders("Sod monaghan", &ns, &errs, [0.74, 0.74, 0.75]);
 }
 
 /// Sod's tube, equal spacing, 100 particles: the light particle at the contact with
@@ -168,7 +172,9 @@ fn tube_domain() -> Domain<1> {
 
 /// The standard form is sound where its weighting fits: Sod's tube on equal-mass
 /// particles (spacing 8 times wider on the light side), the textbook set-up, converges
-/// (L1 errors fall with each doubling, orders printed).
+/// (L1 errors fall with each doubling at an observed order above 0.8 times the lowest
+/// measured, rounded down to 0.01; measured, 200 -> 400 -> 800 particles on the left:
+/// rho 0.970, 0.991, u 1.075, 0.990, P 0.953, 0.994).
 #[test]
 fn standard_form_sod_converges_on_equal_mass_particles() {
     let gas = Material::ideal_gas("gas", 1.4);
@@ -195,16 +201,12 @@ fn standard_form_sod_converges_on_equal_mass_particles() {
         let exact = sod();
         gas_errors(&gas, &state, |x| exact.at(x, 0.2, 0.5))
     });
-    for (k, var) in ["rho", "u", "P"].iter().enumerate() {
-        let (e1, e2, e3) = (errs[0][k], errs[1][k], errs[2][k]);
-        println!(
-            "Sod equal mass, monaghan Standard {var}: L1 {e1:.4e} {e2:.4e} {e3:.4e}; \
-             observed order {:.2}, {:.2}",
-            (e1 / e2).log2(),
-            (e2 / e3).log2()
-        );
-        assert!(e2 < e1 && e3 < e2, "{var}: {e1} {e2} {e3}");
-    }
+    assert_orders(
+        "Sod equal mass, monaghan Standard",
+        &[200, 400, 800],
+        &errs,
+        [0.77, 0.79, 0.76],
+    );
 }
 
 /// The piston books of tests/conservation.rs (500 m/s into water, 200 steps): momentum

@@ -1,7 +1,8 @@
 //! A convergence study (experiments/convergence.yaml in small): two exact cases of
 //! experiments/validation/ (water onto the wall, Sod), three resolutions each, contact
-//! SPH and the Monaghan baseline. The L1 errors fall with resolution for both schemes
-//! (observed order of at least one half against the exact solutions); the cost column
+//! SPH and the Monaghan baseline. The L1 errors fall with resolution for both schemes,
+//! at an observed order above a bound set from the measured one ([`ORDER_BOUNDS`],
+//! for each doubling and for the fitted line); the cost column
 //! is particles times steps; one more resolution computes only its own runs; and
 //! `figures` redraws the same tables and charts from the cache, computing nothing.
 
@@ -41,6 +42,29 @@ convergence:
     )
 }
 
+/// The observed order of every L1 error of the study, each doubling and the fitted
+/// line, must exceed its bound: 0.8 times the lowest measured order of the line,
+/// rounded down to 0.01 (measured in the comments: the orders of 5 -> 10 -> 20 per D
+/// for the wall, 2 -> 4 -> 8 for Sod, then the least-squares fit).
+const ORDER_BOUNDS: [(&str, &str, &str, f64); 8] = [
+    // Measured 0.80, 0.69 (fit 0.74).
+    ("wall", "contact", "l1_error_density", 0.54),
+    // Measured 0.59, 0.83 (fit 0.71).
+    ("wall", "contact", "l1_error_pressure", 0.46),
+    // Measured 0.96, 0.62 (fit 0.79).
+    ("wall", "baseline", "l1_error_density", 0.49),
+    // Measured 0.71, 0.84 (fit 0.77).
+    ("wall", "baseline", "l1_error_pressure", 0.56),
+    // Measured 0.69, 0.71 (fit 0.70).
+    ("sod", "contact", "l1_error_density", 0.55),
+    // Measured 0.77, 0.78 (fit 0.78).
+    ("sod", "contact", "l1_error_velocity", 0.61),
+    // Measured 0.94, 0.95 (fit 0.94).
+    ("sod", "baseline", "l1_error_density", 0.75),
+    // Measured 0.99, 0.95 (fit 0.97).
+    ("sod", "baseline", "l1_error_velocity", 0.75),
+];
+
 /// (case, line, quantity, resolution, particle-steps, error, order) of convergence.csv.
 type Point = (String, String, String, f64, f64, f64, f64);
 
@@ -75,13 +99,33 @@ fn errors_fall_with_resolution_and_a_new_resolution_computes_only_itself() {
     let csv = std::fs::read_to_string(study.join("convergence.csv")).unwrap();
     let rows = points(&csv);
     assert_eq!(rows.len(), 2 * 3 * 2 * 3, "{csv}");
-    for (case, line, quantity, _, _, error, order) in &rows {
+    for (case, line, quantity, _, _, error, _) in &rows {
         assert!(
             error.is_finite() && *error > 0.0,
             "{case} {line} {quantity}"
         );
-        if quantity.starts_with("l1_error") {
-            assert!(*order > 0.5, "{case} {line} {quantity}: order {order}");
+    }
+    for (case, line, quantity, bound) in ORDER_BOUNDS {
+        let points: Vec<&Point> = rows
+            .iter()
+            .filter(|r| r.0 == case && r.1 == line && r.2 == quantity)
+            .collect();
+        assert_eq!(points.len(), 3, "{case} {line} {quantity}");
+        let fitted = points[0].6;
+        let pairwise: Vec<f64> = points
+            .windows(2)
+            .map(|w| (w[0].5 / w[1].5).ln() / (w[1].3 / w[0].3).ln())
+            .collect();
+        println!(
+            "{case} {line} {quantity}: errors {:.4e} {:.4e} {:.4e}, observed order {:.3} {:.3} \
+             (fitted {fitted:.3}; bound {bound})",
+            points[0].5, points[1].5, points[2].5, pairwise[0], pairwise[1]
+        );
+        for o in pairwise.iter().chain([&fitted]) {
+            assert!(
+                *o > bound,
+                "{case} {line} {quantity}: observed order {o:.3} not above {bound}"
+            );
         }
     }
     // The cost is particles times steps, and grows with the resolution.

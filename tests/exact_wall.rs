@@ -8,19 +8,30 @@ use mesoshock::physics::hugoniot::{impedance_match, wall_reflection};
 use mesoshock::physics::material::Material;
 use mesoshock::sph::domain::Wall;
 use mesoshock::sph::particles::{Materials, State};
+use mesoshock::sph::scheme::{Limiter, Order};
+use mesoshock::sph::solver::Integrator;
 
 const DX: f64 = 1e-6;
+
+// Tolerances. The plateau is a mean over the middle half of the shocked column (more
+// than 100 particles of a uniform state) and the speed a least-squares fit over five
+// fronts: 1 % each, the bar every scheme option meets. Where 1 % was 20 or more times
+// the measured difference, the tolerance is max(3 x measured, 0.05 %) instead, rounded
+// up to 0.01 %: the runs are deterministic (the same bits on any thread count), so
+// the margin covers only a change of the code, which must then show. The measured
+// value stands beside each.
 
 #[test]
 fn water_wall_reflection_matches_hugoniot_1d() {
     let r = wall_impact::<1>(Material::water(), 2000.0, 400, 1, first_order());
-    println!(
-        "1D water: P {:.4e} rho {:.2} speed {:.1}",
-        r.p, r.rho, r.speed
+    // Measured: P +0.139 % (1 % is 7 times that), rho +0.033 %, speed +0.026 %.
+    assert_wall_state(
+        "1D water",
+        &r,
+        &Material::water(),
+        2000.0,
+        [0.01, 1e-3, 8e-4],
     );
-    assert!(rel(r.p, 12.32e9) < 0.01, "P {}", r.p);
-    assert!(rel(r.rho, 1480.8) < 0.01, "rho {}", r.rho);
-    assert!(rel(r.speed, 4160.0) < 0.01, "speed {}", r.speed);
 }
 
 /// The same impact on a 3D lattice column, 4 x 4 particles across, periodic: the
@@ -30,23 +41,27 @@ fn water_wall_reflection_matches_hugoniot_1d() {
 #[test]
 fn water_wall_reflection_matches_hugoniot_3d_column() {
     let r = wall_impact::<3>(Material::water(), 2000.0, 200, 4, first_order());
-    println!(
-        "3D water: P {:.4e} rho {:.2} speed {:.1}",
-        r.p, r.rho, r.speed
+    // Measured: P +0.151 %, rho +0.035 %, speed +0.028 %.
+    assert_wall_state(
+        "3D water",
+        &r,
+        &Material::water(),
+        2000.0,
+        [0.01, 1.1e-3, 9e-4],
     );
-    assert!(rel(r.p, 12.32e9) < 0.01, "P {}", r.p);
-    assert!(rel(r.rho, 1480.8) < 0.01, "rho {}", r.rho);
-    assert!(rel(r.speed, 4160.0) < 0.01, "speed {}", r.speed);
 }
 
 #[test]
 fn gold_wall_reflection_matches_hugoniot() {
     let r = wall_impact::<1>(Material::gold(), 2000.0, 400, 1, first_order());
-    println!(
-        "1D gold: P {:.4e} rho {:.1} speed {:.1}",
-        r.p, r.rho, r.speed
+    // Measured: P +0.116 % (1 % is 9 times that), rho +0.016 %, speed +0.058 %.
+    assert_wall_state(
+        "1D gold",
+        &r,
+        &Material::gold(),
+        2000.0,
+        [0.01, 5e-4, 1.8e-3],
     );
-    assert!(rel(r.p, 175.7e9) < 0.01, "P {}", r.p);
 }
 
 #[test]
@@ -54,18 +69,18 @@ fn water_onto_gold_contact_matches_impedance_match() {
     let (u_exact, p_exact) =
         impedance_match(&Material::water(), 1000.0, &Material::gold(), 0.0).unwrap();
     let (u, pm) = water_onto_gold(first_order());
-    println!("water->gold: u* {u:.2} (exact {u_exact:.2}), P* {pm:.4e} (exact {p_exact:.4e})");
-    assert!(rel(u, u_exact) < 0.02, "u {u}");
-    assert!(rel(pm, p_exact) < 0.02, "P {pm}");
+    // Means within 40 spacings of the contact. Measured: u* -0.058 %, P* +0.037 %.
+    assert_close("water->gold: u*", u, u_exact, 1.8e-3);
+    assert_close("water->gold: P*", pm, p_exact, 1.2e-3);
 }
 
 /// One scheme option on the 1D water wall impact: the mean plateau pressure.
 fn wall_pressure_with(
     material: Material,
-    order: mesoshock::sph::scheme::Order,
-    limiter: mesoshock::sph::scheme::Limiter,
+    order: Order,
+    limiter: Limiter,
     shock_switch: bool,
-    integrator: mesoshock::sph::solver::Integrator,
+    integrator: Integrator,
 ) -> f64 {
     use mesoshock::sph::scheme::{ContactConfig, ContactSph};
     use mesoshock::sph::solver::Solver;
@@ -113,8 +128,7 @@ fn wall_pressure_with(
 /// depend on the scheme).
 #[test]
 fn wall_reflection_holds_for_scheme_options() {
-    use mesoshock::sph::scheme::{Limiter, Order};
-    use mesoshock::sph::solver::Integrator::{EulerPade, SspRk2};
+    use Integrator::{EulerPade, SspRk2};
     let (first, second, minmod) = (Order::First, Order::Second, Limiter::Minmod);
     let options = [
         (
@@ -155,8 +169,8 @@ fn wall_reflection_holds_for_scheme_options() {
             minmod
         };
         let p = wall_pressure_with(material, order, limiter, switch, integrator);
-        println!("{name}: P {p:.4e} ({:+.2} %)", 100.0 * (p / exact.p - 1.0));
-        assert!(rel(p, exact.p) < 0.01, "{name}: P {p}");
+        // Measured: +0.92 %, +0.62 %, +0.69 %, -0.73 %, +0.11 %.
+        assert_close(&format!("{name}: P"), p, exact.p, 0.01);
     }
 }
 
@@ -170,8 +184,6 @@ fn wall_reflection_holds_for_scheme_options() {
 /// a regression (above 1.5 %) fails it, and either must update docs/validation.md.
 #[test]
 fn van_leer_without_the_shock_switch_is_known_to_miss_the_wall_pressure_by_1_2_percent() {
-    use mesoshock::sph::scheme::{Limiter, Order};
-    use mesoshock::sph::solver::Integrator;
     let (exact, _) = wall_reflection(&Material::water(), 2000.0).unwrap();
     let p = wall_pressure_with(
         Material::water(),

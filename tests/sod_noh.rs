@@ -1,9 +1,10 @@
 //! Ideal-gas problems with exact solutions (docs/validation.md; the method's validation step 4): Sod's
 //! shock tube (gamma 1.4) and the planar Noh problem (gamma 5/3). The L1 errors of
-//! density, velocity and pressure must fall with every doubling of resolution; the
-//! observed orders are printed. Expected: about 1 for Sod's smooth parts and below 1
-//! overall (shocks and contacts are captured over a few particles), and below 1 for Noh,
-//! whose wall-heating dip does not shrink in particle count.
+//! density, velocity and pressure must fall with every doubling of resolution at an
+//! observed order log(e1 / e2) / log(n2 / n1) above a bound set from the measured order
+//! (printed with `--nocapture`). Expected: about 1 for Sod's smooth parts and below 1
+//! overall (shocks and contacts are captured over a few particles), and below 1 for
+//! Noh, whose wall-heating dip does not shrink in particle count.
 
 mod common;
 
@@ -41,32 +42,37 @@ fn noh_errors(n: usize, order: Order) -> [f64; 3] {
     gas_errors(&gas, &state, |x| exact.at(x, 0.6))
 }
 
-/// Errors at three resolutions must each fall; returns the observed orders.
-fn assert_converges(name: &str, errs: &[[f64; 3]; 3]) {
-    for (k, var) in ["rho", "u", "P"].iter().enumerate() {
-        let (e1, e2, e3) = (errs[0][k], errs[1][k], errs[2][k]);
-        let o1 = (e1 / e2).log2();
-        let o2 = (e2 / e3).log2();
-        println!("{name} {var}: L1 {e1:.4e} {e2:.4e} {e3:.4e}; observed order {o1:.2}, {o2:.2}");
-        assert!(
-            e2 < e1 && e3 < e2,
-            "{name} {var}: errors do not fall: {e1} {e2} {e3}"
-        );
-    }
-}
+/// The resolutions of both problems.
+const NS: [usize; 3] = [100, 200, 400];
 
+/// Sod's L1 errors fall with each doubling at an observed order above the bound of
+/// each variable (rho, u, P): 0.8 times the lowest of the two measured orders, rounded
+/// down to 0.01. Measured, 100 -> 200 -> 400 particles: first order rho 0.718, 0.692,
+/// u 0.743, 0.768, P 0.737, 0.756; second order (minmod) rho 0.806, 0.658, u 1.078,
+/// 0.981, P 0.925, 0.899.
 #[test]
 fn sod_l1_errors_fall_with_resolution() {
-    for order in [Order::First, Order::Second] {
-        let errs = [100, 200, 400].map(|n| sod_errors(n, contact(order, Limiter::Minmod)));
-        assert_converges(&format!("Sod {order:?}"), &errs);
+    for (order, bounds) in [
+        (Order::First, [0.55, 0.59, 0.58]),
+        (Order::Second, [0.52, 0.78, 0.71]),
+    ] {
+        let errs = NS.map(|n| sod_errors(n, contact(order, Limiter::Minmod)));
+        assert_orders(&format!("Sod {order:?}"), &NS, &errs, bounds);
     }
 }
 
+/// Noh's L1 errors, likewise. The velocity converges at order 1; density and pressure
+/// slowly, because the plateau's 5.4 % bias does not shrink with resolution
+/// (tests/validation.rs, `noh_plateau_is_known_short`): measured, first order rho
+/// 0.163, 0.097, u 1.000, 1.000, P 0.174, 0.096; second order rho 0.156, 0.080, u
+/// 0.993, 1.003, P 0.161, 0.087.
 #[test]
 fn noh_l1_errors_fall_with_resolution() {
-    for order in [Order::First, Order::Second] {
-        let errs = [100, 200, 400].map(|n| noh_errors(n, order));
-        assert_converges(&format!("Noh {order:?}"), &errs);
+    for (order, bounds) in [
+        (Order::First, [0.07, 0.8, 0.07]),
+        (Order::Second, [0.06, 0.79, 0.06]),
+    ] {
+        let errs = NS.map(|n| noh_errors(n, order));
+        assert_orders(&format!("Noh {order:?}"), &NS, &errs, bounds);
     }
 }

@@ -85,24 +85,46 @@ fn agrees(analysis: &Path, name: &str, tolerance: f64) {
     let exact = number(analysis, &format!("{name}_exact"));
     let diff = number(analysis, &format!("{name}_relative_difference"));
     println!(
-        "{name}: simulated {sim:.6e}, exact {exact:.6e}, {:+.3} % (tolerance {} %)",
+        "{name}: simulated {sim:.6e}, exact {exact:.6e}, {:+.4} % (tolerance {} %)",
         100.0 * diff,
-        100.0 * tolerance
+        percent(tolerance)
     );
     assert!(((sim - exact) / exact.abs() - diff).abs() < 1e-12, "{name}");
     assert!(
         diff.abs() <= tolerance,
-        "{name}: {sim} against {exact} ({:+.3} %)",
-        100.0 * diff
+        "{name}: {sim} against {exact} ({:+.4} %, tolerance {} %)",
+        100.0 * diff,
+        percent(tolerance)
     );
 }
 
-/// The stored L1 errors are below `bounds` (density, velocity, pressure).
-fn l1_below(analysis: &Path, bounds: [f64; 3]) {
-    for (what, bound) in ["density", "velocity", "pressure"].iter().zip(bounds) {
+/// A fraction in per cent, without trailing zeros: 1.3e-3 is "0.13".
+fn percent(x: f64) -> String {
+    let s = format!("{:.4}", 100.0 * x);
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// The stored L1 errors (density, velocity, pressure) against `half`, the same file's
+/// at half its resolution (measured once, stated where it is called): the observed
+/// order log(e_half / e) / log 2 of each must exceed its bound in `orders`.
+fn l1_order_above(analysis: &Path, half: [f64; 3], orders: [f64; 3]) {
+    for ((what, e_half), bound) in ["density", "velocity", "pressure"]
+        .iter()
+        .zip(half)
+        .zip(orders)
+    {
         let e = number(analysis, &format!("l1_error_{what}"));
-        println!("L1 error of {what}: {e:.4e} (bound {bound:.4e})");
-        assert!(e < bound, "L1 error of {what}: {e} above {bound}");
+        assert!(e.is_finite() && e > 0.0, "L1 error of {what}: {e}");
+        let order = (e_half / e).ln() / 2f64.ln();
+        println!(
+            "L1 error of {what}: {e:.4e}, at half the resolution {e_half:.4e}: observed order \
+             {order:.3} (bound {bound})"
+        );
+        assert!(
+            order > bound,
+            "L1 error of {what}: {e} against {e_half} at half the resolution, observed order \
+             {order:.3}, not above {bound}"
+        );
     }
 }
 
@@ -117,41 +139,61 @@ fn no_suspension_results(analysis: &Path) {
     }
 }
 
+// Tolerances. Each is set by the resolution (justified where it is asserted), except
+// where that was 20 or more times the measured difference: there it is
+// max(3 x measured, 0.05 %), rounded up to 0.01 %. The runs are deterministic (one
+// thread here, and the same bits on any thread count), so the margin covers only a
+// change of the code, which must then show. The measured value stands beside each.
+
 /// Water at 2000 m/s onto the wall: 12.32 GPa, 1480.8 kg/m3, 4160 m/s. The plateau is
 /// a mean over more than 50 particles of a uniform state and the speed a fit over six
-/// fronts 250 spacings apart: 1 % each (measured: +0.14 %, +0.03 %, +0.03 %).
+/// fronts 250 spacings apart: 1 % for the pressure (measured +0.139 %); the density
+/// and speed (measured +0.033 %, +0.034 %) to 3 times that.
 #[test]
 fn water_onto_the_wall() {
     let (_dir, a) = run("water-wall", "");
     exact_is(&a, "fluid_pressure", 12.32e9, 1e-12);
     exact_is(&a, "fluid_density", 1480.769, 1e-6);
     exact_is(&a, "fluid_shock_speed", 4160.0, 1e-12);
-    for name in ["fluid_pressure", "fluid_density", "fluid_shock_speed"] {
-        agrees(&a, name, 0.01);
+    for (name, tolerance) in [
+        ("fluid_pressure", 0.01),
+        // Measured +0.0334 %, +0.0337 %.
+        ("fluid_density", 1.1e-3),
+        ("fluid_shock_speed", 1.1e-3),
+    ] {
+        agrees(&a, name, tolerance);
     }
     no_suspension_results(&a);
 }
 
 /// Gold at 2000 m/s onto the wall: 175.7 GPa, 34 490.8 kg/m3, 2547 m/s; 1 % as for
-/// water (measured: +0.08 %, -0.01 %, -0.28 %).
+/// water for the pressure and the speed (measured +0.077 %, -0.285 %), 0.05 % for the
+/// density (measured -0.008 %).
 #[test]
 fn gold_onto_the_wall() {
     let (_dir, a) = run("gold-wall", "");
     exact_is(&a, "fluid_pressure", 175.7e9, 3e-4);
     exact_is(&a, "fluid_density", 34490.8, 1e-5);
     exact_is(&a, "fluid_shock_speed", 2547.0, 1e-12);
-    for name in ["fluid_pressure", "fluid_density", "fluid_shock_speed"] {
-        agrees(&a, name, 0.01);
+    for (name, tolerance) in [
+        ("fluid_pressure", 0.01),
+        ("fluid_density", 5e-4),
+        ("fluid_shock_speed", 0.01),
+    ] {
+        agrees(&a, name, tolerance);
     }
     no_suspension_results(&a);
 }
 
 /// Wall-shocked water onto a solid gold slab: contact at 31.336 GPa and -1360.74 m/s,
-/// gold at 25 827 kg/m3 behind a transmitted shock at 537.19 m/s. The contact pressure
-/// to 2 %, the plateau velocity and density to 1 % (means over 10 particles or more of
-/// a uniform state; measured +0.04 %, +0.01 %, -0.03 %). The transmitted shock moves
+/// gold at 25 827 kg/m3 behind a transmitted shock at 537.19 m/s. By the resolution:
+/// the water plateau and shock speed 1 % as in water-wall (measured +0.139 %,
+/// +0.107 %); the contact pressure 2 %, the plateau velocity and density 1 % (means
+/// over 10 particles or more of a uniform state); the transmitted shock 3 % (it moves
 /// 16 spacings between the contact and the last unflagged snapshot, and a front is
-/// located to a fraction of a spacing, so its speed gets 3 % (measured +0.03 %).
+/// located to a fraction of a spacing). Measured, those gave +0.042 %, +0.011 %,
+/// -0.027 % and +0.067 %, 20 to 90 times below, so each gets max(3 x measured,
+/// 0.05 %) instead.
 #[test]
 fn water_onto_gold() {
     let (_dir, a) = run("water-gold", "L1 error against the exact solution");
@@ -163,16 +205,21 @@ fn water_onto_gold() {
     for (name, tolerance) in [
         ("fluid_pressure", 0.01),
         ("fluid_shock_speed", 0.01),
-        ("mixture_pressure", 0.02),
-        ("mixture_velocity", 0.01),
-        ("mixture_density", 0.01),
-        ("mixture_shock_speed", 0.03),
+        // Measured +0.0424 %.
+        ("mixture_pressure", 1.3e-3),
+        // Measured +0.0107 %.
+        ("mixture_velocity", 5e-4),
+        // Measured -0.0270 %.
+        ("mixture_density", 9e-4),
+        // Measured +0.0674 %.
+        ("mixture_shock_speed", 2.1e-3),
         // The plateau checked against conservation (stages::layers): the density of
-        // the lattice layers it holds, as tight as the particles' own (-0.03 %), and
-        // the momentum jump with the measured shock speed, whose 3 % on 537 m/s is
-        // 0.6 % of the speed relative to the gold ahead, 2537 m/s (+0.03 %).
-        ("mixture_density_from_spacing", 0.01),
-        ("mixture_pressure_from_jump", 0.02),
+        // the lattice layers it holds (measured -0.0309 %; by the resolution 1 %, as
+        // the particles' own), and the momentum jump with the measured shock speed
+        // (measured +0.0332 %; by the resolution 2 %: the speed's 3 % on 537 m/s is
+        // 0.6 % of the speed relative to the gold ahead, 2537 m/s).
+        ("mixture_density_from_spacing", 1e-3),
+        ("mixture_pressure_from_jump", 1e-3),
     ] {
         agrees(&a, name, tolerance);
     }
@@ -184,14 +231,15 @@ fn water_onto_gold() {
 /// The L1 errors of water-gold at 8 ns against the exact whole-box solution
 /// (stages::slab; by then the reflected shock has reached the wall, at 7.02 ns, and a
 /// third shock, 31.3 -> 64.2 GPa, runs back from it; exact until it meets the contact
-/// at 8.26 ns). The bounds are the errors of this file at half its resolution
-/// (particles_per_diameter 5: density 85.16 kg/m3, velocity 17.18 m/s, pressure
-/// 5.287e8 Pa; this resolution gives 42.29, 10.57, 3.168e8; 20 gives 21.79, 7.056,
-/// 2.201e8). The pressure error is also below 2 % of the contact pressure: the box
-/// (26 um at 8 ns) holds two shocks of about 32 GPa (the third one and the
-/// transmitted one), each smeared over about 10 particles (0.6 and 0.8 um), and a
-/// linear ramp of width w under a jump dp adds dp w / 4 to the integral of
-/// |p - p exact|: 1.4 % of p* together, and a shock 0.1 um off its exact position
+/// at 8.26 ns). They converge: the observed order against the errors of this file at
+/// half its resolution (particles_per_diameter 5: density 85.16 kg/m3, velocity
+/// 17.18 m/s, pressure 5.287e8 Pa; this resolution gives 42.29, 10.57, 3.168e8, orders
+/// 1.010, 0.701, 0.739; 20 per D gives 21.79, 7.056, 2.201e8) must exceed 0.8 times
+/// the measured one, rounded down to 0.01. The pressure error is also below 2 % of the
+/// contact pressure: the box (26 um at 8 ns) holds two shocks of about 32 GPa (the
+/// third one and the transmitted one), each smeared over about 10 particles (0.6 and
+/// 0.8 um), and a linear ramp of width w under a jump dp adds dp w / 4 to the integral
+/// of |p - p exact|: 1.4 % of p* together, and a shock 0.1 um off its exact position
 /// adds 0.4 % more. Measured 1.01 %, almost half of it in the twice-shocked water,
 /// where the third shock runs 0.10 um ahead of the exact one: the simulated shocks
 /// lead the exact ones by offsets that shrink only slowly with resolution (the
@@ -199,11 +247,7 @@ fn water_onto_gold() {
 /// the wall shock's +0.1 % speed, the same at every resolution, as in water-wall),
 /// so the velocity and pressure errors fall at order 0.5 to 0.7, density at order 1.
 fn slab_l1(a: &Path) {
-    for what in ["density", "velocity", "pressure"] {
-        let e = number(a, &format!("l1_error_{what}"));
-        assert!(e.is_finite() && e > 0.0, "L1 error of {what}: {e}");
-    }
-    l1_below(a, [85.16, 17.18, 5.287e8]);
+    l1_order_above(a, [85.16, 17.18, 5.287e8], [0.8, 0.56, 0.59]);
     let p_star = number(a, "mixture_pressure_exact");
     let e = number(a, "l1_error_pressure");
     println!("L1 error of pressure / p*: {:.4} %", 100.0 * e / p_star);
@@ -214,11 +258,12 @@ fn slab_l1(a: &Path) {
 }
 
 /// Planar Noh: shock speed 1/3 to 1 % (the front crosses 80 initial spacings; measured
-/// +0.11 %). The L1 bounds are the errors of this file at half its resolution
-/// (particles_per_diameter 2: density 0.1236, velocity 7.894e-3, pressure 0.04019;
-/// this resolution gives 0.1156, 3.946e-3, 0.03761): the errors fall with resolution
-/// (tests/sod_noh.rs), so a run must beat one at half its resolution. Density and
-/// pressure fall slowly because of the plateau bias below.
+/// +0.108 %). The L1 errors converge: the observed order against the errors of this
+/// file at half its resolution (particles_per_diameter 2: density 0.1236, velocity
+/// 7.894e-3, pressure 0.04019; this resolution gives 0.1156, 3.946e-3, 0.03761, orders
+/// 0.096, 1.000, 0.096) must exceed 0.8 times the measured one, rounded down to 0.01.
+/// Density and pressure converge slowly because of the plateau bias
+/// (`noh_plateau_is_known_short`).
 #[test]
 fn noh() {
     let (_dir, a) = run("noh", "L1 error against the exact solution");
@@ -226,7 +271,7 @@ fn noh() {
     exact_is(&a, "fluid_pressure", 4.0 / 3.0, 1e-12);
     exact_is(&a, "fluid_shock_speed", 1.0 / 3.0, 1e-12);
     agrees(&a, "fluid_shock_speed", 0.01);
-    l1_below(&a, [0.1236, 7.894e-3, 0.04019]);
+    l1_order_above(&a, [0.1236, 7.894e-3, 0.04019], [0.07, 0.8, 0.07]);
     no_suspension_results(&a);
 }
 
@@ -279,11 +324,12 @@ fn noh_plateau_is_known_short() {
 
 /// Sod: the star pressure and velocity and both star densities are means over more
 /// than 20 particles each, 2 D clear of the wave edges and the contact: 2 % (measured
-/// +0.25 %, -0.11 %, -0.63 %, +0.18 %; at half this resolution the left density is
+/// +0.251 %, -0.106 %, -0.630 %, +0.184 %; at half this resolution the left density is
 /// -1.7 %). The shock position to 1 % (140 spacings from the diaphragm; measured
-/// -0.12 %). The L1 bounds are the errors at half this resolution
-/// (particles_per_diameter 2: density 0.01478, velocity 0.01750, pressure 0.01149;
-/// this resolution gives 9.15e-3, 1.03e-2, 6.80e-3).
+/// -0.120 %). The L1 errors converge: the observed order against the errors at half
+/// this resolution (particles_per_diameter 2: density 0.01478, velocity 0.01750,
+/// pressure 0.01149; this resolution gives 9.154e-3, 1.028e-2, 6.804e-3, orders 0.691,
+/// 0.768, 0.756) must exceed 0.8 times the measured one, rounded down to 0.01.
 #[test]
 fn sod() {
     let (_dir, a) = run("sod", "L1 error against the exact solution");
@@ -301,6 +347,6 @@ fn sod() {
     ] {
         agrees(&a, name, tolerance);
     }
-    l1_below(&a, [0.01478, 0.01750, 0.01149]);
+    l1_order_above(&a, [0.01478, 0.01750, 0.01149], [0.55, 0.61, 0.6]);
     assert_eq!(number(&a, "reference_time"), 0.2);
 }

@@ -107,8 +107,8 @@ fn differences(
 }
 
 /// Window against full box: every snapshot within 1 % of the jump in L1 over the
-/// window, and the transmitted shock speeds within 0.5 %.
-fn agrees_with_the_full_box(phi: f64, behind: f64) {
+/// window, and the transmitted shock speeds within `speed_tolerance` (relative).
+fn agrees_with_the_full_box(phi: f64, behind: f64, speed_tolerance: f64) {
     let full = run(&scene_1d(phi, ""), 1);
     let win = run(&scene_1d(phi, &window(4e-6, 1e-6, behind)), 1);
     let (a, b) = (
@@ -151,18 +151,27 @@ fn agrees_with_the_full_box(phi: f64, behind: f64) {
     }
     let speed = |o: &Outputs| read_number(&o.analysis, "mixture_shock_speed_simulated").unwrap();
     let (sw, sf) = (speed(&win), speed(&full));
-    println!("phi {phi}: transmitted shock {sw:.2} m/s in the window, {sf:.2} m/s in the full box");
-    assert!(((sw - sf) / sf).abs() < 0.005, "shock speeds {sw} and {sf}");
+    let d = (sw - sf) / sf;
+    println!(
+        "phi {phi}: transmitted shock {sw:.3} m/s in the window, {sf:.3} m/s in the full box \
+         ({:+.4} %, tolerance {} %)",
+        100.0 * d,
+        100.0 * speed_tolerance
+    );
+    assert!(d.abs() < speed_tolerance, "shock speeds {sw} and {sf}");
 }
 
+/// The slab's transmitted shock to 0.5 % (measured +0.056 %).
 #[test]
 fn window_and_full_box_agree_water_onto_a_gold_slab() {
-    agrees_with_the_full_box(1.0, 6e-6);
+    agrees_with_the_full_box(1.0, 6e-6, 0.005);
 }
 
+/// The layers' transmitted shock: measured -0.005 %, a hundred times below 0.5 %, so
+/// max(3 x measured, 0.05 %) = 0.05 % (the runs are deterministic).
 #[test]
 fn window_and_full_box_agree_water_onto_gold_layers() {
-    agrees_with_the_full_box(0.3, 10e-6);
+    agrees_with_the_full_box(0.3, 10e-6, 5e-4);
 }
 
 /// A slab scene whose window keeps `fluid` metres of water and everything behind the

@@ -934,5 +934,36 @@ mod tests {
         assert!(t.mixture.volume_fractions[1] > 0.3);
         let pure = transmitted_shock_at_reference(&w, &g, 1.0, v0).unwrap();
         assert!(t.p < pure.p);
+        // The numbers themselves, as printed above when they were first computed (the
+        // roots are solved to machine precision, so the tolerance is the printed
+        // digits, 1e-6 relative): a change of the mixture's physics must show here
+        // and in the analysis's exact values (tests/analysis_exact.rs).
+        for (name, value, printed) in [
+            ("transmitted pressure", t.p, 2.371655e10),
+            ("contact velocity", t.u_contact, -903.126893),
+            ("mixture density", t.mixture.rho, 9688.860381),
+            ("mixture density ahead", t.mixture.rho1, 6496.0),
+            (
+                "metal volume fraction",
+                t.mixture.volume_fractions[1],
+                0.3489127,
+            ),
+            ("transmitted shock", t.transmitted_speed, 1328.504576),
+            ("reflected wave", t.reflected_speed, -8521.917939),
+            ("reflected jump up", t.reflected.up, 903.126893),
+            ("reflected jump dp", t.p - t.wall.p, 1.139655e10),
+            ("mixture us", t.mixture.us, 3328.504576),
+            ("mixture up", t.mixture.up, 1096.873107),
+            (
+                "contact time",
+                contact_time(&w, v0, 300e-6).unwrap(),
+                4.870130e-8,
+            ),
+        ] {
+            assert!(
+                (value / printed - 1.0).abs() < 1e-6,
+                "{name}: {value}, printed before as {printed}"
+            );
+        }
     }
 }

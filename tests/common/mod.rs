@@ -176,6 +176,44 @@ pub fn gas_errors(
     [e(&p.rho, &|g| g.rho), e(&vx, &|g| g.u), e(&sim_p, &|g| g.p)]
 }
 
+/// The observed order of convergence between resolutions `n1` < `n2` with errors `e1`
+/// and `e2`: log(e1 / e2) / log(n2 / n1).
+pub fn observed_order(e1: f64, e2: f64, n1: f64, n2: f64) -> f64 {
+    (e1 / e2).ln() / (n2 / n1).ln()
+}
+
+/// The L1 errors (rho, u, P) of `name` at the resolutions `ns` (coarsest first): each
+/// step's observed order is printed and must exceed the bound of its variable.
+pub fn assert_orders(name: &str, ns: &[usize], errs: &[[f64; 3]], bounds: [f64; 3]) {
+    for (k, var) in ["rho", "u", "P"].iter().enumerate() {
+        let e: Vec<f64> = errs.iter().map(|e| e[k]).collect();
+        let orders: Vec<f64> = (1..ns.len())
+            .map(|j| observed_order(e[j - 1], e[j], ns[j - 1] as f64, ns[j] as f64))
+            .collect();
+        let shown = |v: &[f64], f: &dyn Fn(f64) -> String| {
+            v.iter().map(|x| f(*x)).collect::<Vec<_>>().join(" ")
+        };
+        println!(
+            "{name} {var}: L1 {}; observed order {} (bound {})",
+            shown(&e, &|x| format!("{x:.4e}")),
+            shown(&orders, &|x| format!("{x:.3}")),
+            bounds[k]
+        );
+        for (j, o) in orders.iter().enumerate() {
+            assert!(
+                *o > bounds[k],
+                "{name} {var}: observed order {o:.3} from {} to {} particles, not above {} \
+                 (errors {} and {})",
+                ns[j],
+                ns[j + 1],
+                bounds[k],
+                e[j],
+                e[j + 1]
+            );
+        }
+    }
+}
+
 /// What a piston run measured.
 pub struct PistonRun<const D: usize> {
     pub steps: u64,
@@ -294,6 +332,43 @@ pub struct WallResult {
     pub rho: f64,
     /// Front speed in the wall frame (least squares over five samples), m/s.
     pub speed: f64,
+}
+
+/// Relative difference `sim / exact - 1` printed (in %, with the tolerance) and
+/// asserted within `tolerance`.
+pub fn assert_close(name: &str, sim: f64, exact: f64, tolerance: f64) {
+    let d = sim / exact - 1.0;
+    let tol = percent(tolerance);
+    println!(
+        "{name}: {sim:.6e} against {exact:.6e} ({:+.4} %, tolerance {tol} %)",
+        100.0 * d
+    );
+    assert!(
+        d.abs() < tolerance,
+        "{name}: {sim} against {exact} ({:+.4} %, tolerance {tol} %)",
+        100.0 * d
+    );
+}
+
+/// A fraction in per cent, without trailing zeros: 1.8e-3 is "0.18".
+pub fn percent(x: f64) -> String {
+    let s = format!("{:.4}", 100.0 * x);
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// `r` against the exact wall-shock state of `material` hit at `v0`: its pressure,
+/// density and wall-frame shock speed, each within its tolerance (relative).
+pub fn assert_wall_state(
+    name: &str,
+    r: &WallResult,
+    material: &Material,
+    v0: f64,
+    [p, rho, speed]: [f64; 3],
+) {
+    let (exact, us) = wall_reflection(material, v0).unwrap();
+    assert_close(&format!("{name}: P"), r.p, exact.p, p);
+    assert_close(&format!("{name}: rho"), r.rho, exact.rho, rho);
+    assert_close(&format!("{name}: speed"), r.speed, us, speed);
 }
 
 /// `material` moving at -v0 onto a fixed wall at x = 0 (spacing 1 um); the far wall moves
