@@ -23,7 +23,6 @@ pub mod estimate;
 pub mod figures;
 pub mod io;
 pub mod physics;
-pub mod report;
 pub mod resources;
 pub mod sph;
 pub mod stages;

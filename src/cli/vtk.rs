@@ -1,10 +1,10 @@
 //! `vtk`: a pipeline's cached particles as VTK files for ParaView, computing nothing (as
 //! `figures` does): it finds the stage's artifact by the pipeline's keys, says so if it
-//! is not in the cache, and hands the file to [`crate::report::vtk_export`].
+//! is not in the cache, and hands the file to [`crate::studies::vtk_export`].
 
-use crate::report::vtk_export::{Layout, export};
 use crate::stages::scene;
 use crate::studies::pipelines::{Failure, cached_output, failed, load_pipeline};
+use crate::studies::vtk_export::{Layout, export};
 use std::path::Path;
 
 /// The stages whose output is a particle file.

@@ -333,7 +333,8 @@ fn scheme(s: &SchemeParams) -> Result<(), Problem> {
 /// it).
 fn cross_section_holds_the_kernel(c: &PipelineConfig) -> Result<(), Problem> {
     let g = &c.geometry;
-    if g.dims < 2 || !(c.impact.smoothing > 0.0) || g.particles_per_diameter == 0 {
+    let h_over_d = c.impact.smoothing;
+    if g.dims < 2 || h_over_d.is_nan() || h_over_d <= 0.0 || g.particles_per_diameter == 0 {
         return Ok(());
     }
     let h = c.impact.smoothing * g.diameter / g.particles_per_diameter as f64;

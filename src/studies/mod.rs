@@ -6,9 +6,11 @@
 
 pub mod convergence;
 pub mod pipelines;
+pub mod report;
 pub mod run;
 pub mod stability;
 pub mod stability_run;
 pub mod sweep;
+pub mod vtk_export;
 
 pub use pipelines::Failure;

@@ -22,8 +22,8 @@ use crate::engine::key::Key;
 use crate::engine::runner::{Outcome, Pipeline, RunOptions, StageReport};
 use crate::engine::stage::Breakdown;
 use crate::engine::store::{Lookup, Store};
-use crate::report::{Sources, convergence_figures, pipeline_figures, study_figures};
 use crate::stages::registry;
+use crate::studies::report::{Sources, convergence_figures, pipeline_figures, study_figures};
 use std::path::{Path, PathBuf};
 
 /// Where a study's summary and plots go: `<out>/studies/<experiment file stem>/`, a

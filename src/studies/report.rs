@@ -4,9 +4,11 @@
 //! defines the relaxation zone, an x-t diagram of the mixture pressure and velocity
 //! (from the impact's dense time series), and slices of
 //! density, pressure and u_x through the particles (the paper's Figs. 2-4); for a study
-//! the relaxation length over the first swept parameter. [`vtk_export`] exports a cached
+//! the relaxation length over the first swept parameter. [`super::vtk_export`] exports a cached
 //! particle file for ParaView the same way, from the artifact alone.
 
+use super::convergence::Line;
+use super::sweep::Summary;
 use crate::config::PipelineConfig;
 use crate::figures::{LineOptions, Map, Panel, Series, line_panels, line_panels_with, maps};
 use crate::io::netcdf_file::read_column;
@@ -15,11 +17,7 @@ use crate::io::profiles::{read_profiles, read_series};
 use crate::io::schema;
 use crate::sph::particles::State;
 use crate::stages::scene;
-use crate::studies::convergence::Line;
-use crate::studies::sweep::Summary;
 use std::path::{Path, PathBuf};
-
-pub mod vtk_export;
 
 /// The cached outputs one pipeline's figures are drawn from.
 pub struct Sources<'a> {
