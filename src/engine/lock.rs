@@ -525,6 +525,11 @@ mod tests {
         let held = take(&path, quick());
         let (tx, rx) = channel();
         let p = path.clone();
+        // Once the holder lets go, a waiter that opened the file just before it was
+        // removed finds it unheld and takes it over: right, and not a takeover of a
+        // live lock.
+        let released = Arc::new(AtomicBool::new(false));
+        let let_go = released.clone();
         let waiter = std::thread::spawn(move || {
             let mut reports = vec![];
             // The waiter's lease is the holder's: only the renewals keep it waiting.
@@ -532,7 +537,12 @@ mod tests {
                 &p,
                 quick(),
                 |w| reports.push(w.clone()),
-                |why| panic!("took over a live lock: {why}"),
+                |why| {
+                    assert!(
+                        let_go.load(Ordering::SeqCst),
+                        "took over a live lock: {why}"
+                    )
+                },
             )
             .unwrap();
             tx.send(()).unwrap();
@@ -540,6 +550,7 @@ mod tests {
         });
         // Longer than the holder's lease: it renews, so it is never silent.
         assert!(rx.recv_timeout(Duration::from_millis(2500)).is_err());
+        released.store(true, Ordering::SeqCst);
         drop(held);
         let (lock, reports) = waiter.join().unwrap();
         assert!(!lock.lost());
