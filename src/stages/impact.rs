@@ -531,10 +531,9 @@ impl Stage for ImpactStage {
         "impact"
     }
     fn version(&self) -> u32 {
-        // 2: in 1D a step that lets two particles pass through each other ends the
-        //    run (a breakdown), where it used to go on.
-        // 3: every pair is visited once, from sorted forward lists in pair chunks, so
-        //    the rates sum in another order (the same physics, other last bits).
+        // One line per bump; the whole history is in CHANGELOG.md.
+        // 2: in 1D two particles passing through each other end the run.
+        // 3: pairs visited once, from sorted forward lists: other last bits.
         3
     }
     fn params(&self) -> serde_yaml::Value {

@@ -162,8 +162,8 @@ impl Stage for RelaxStage {
         "relax"
     }
     fn version(&self) -> u32 {
-        // 2: the solver's rates sum in another order (pairs visited once, from sorted
-        //    forward lists): other last bits.
+        // 2: pairs visited once, from sorted forward lists: other last bits
+        //    (CHANGELOG.md).
         2
     }
     fn params(&self) -> serde_yaml::Value {

@@ -109,34 +109,16 @@ impl Stage for AnalysisStage {
         "analysis"
     }
     fn version(&self) -> u32 {
+        // One line per bump; the whole history is in CHANGELOG.md.
         // 2: the fluid plateau falls back on the dense time series.
-        // 3: a snapshot is flagged when a reflected wave may have reached any point
-        //    between the contact and the front (the plateau is sampled back to the
-        //    contact), not only the zone.
-        // 4: a slab writes the L1 errors of its reference snapshot against its exact
-        //    whole-box solution (stages::slab).
-        // 5: the fluid's pressure oscillation behind the wall shock
-        //    (fluid_pressure_oscillation) in suspensions, slabs and columns; the
-        //    reflection bound leaves out a phase at the other phase's shock pressure
-        //    where that is beyond its EOS (it used to fail the analysis).
-        // 6: the plateau behind the zone checked against conservation: its pressure from
-        //    the measured jump, in a slab its density from the layers' spacing; each
-        //    phase's pressure behind the zone in a suspension; results
-        //    are flagged from the first record whose wave's leading edge reaches the
-        //    right wall (right_wall_reached_time), not only from the Hugoniots' time.
-        // 7: the relaxation length's threshold crossing is interpolated between bins
-        //    (it was the last bin above the threshold, rounded to the bin width); its
-        //    mean and sd over the clean snapshots that see the whole zone; a snapshot
-        //    whose front has not yet passed contact + margin measures no length (NaN,
-        //    it was 0).
-        // 8: the inclusions' integrity behind and ahead of the front at every
-        //    snapshot (metal share of metal neighbours, isolated metal, fragments).
-        // 9: a relaxation length is a lower bound when no bin with both phases lies
-        //    behind its first bin above the threshold (it was: when that bin was the
-        //    first looked at), and a window scene's particles not in the window at a
-        //    snapshot are left out of every measure.
-        // 10: the share of interior gold (no fluid neighbour) either side of the front,
-        //    and the resolution-limited flag where it is under 5 % behind.
+        // 3: reflection flag over everything between the contact and the front.
+        // 4: a slab's L1 errors against its exact solution.
+        // 5: the fluid's pressure oscillation; the reflection bound past an EOS limit.
+        // 6: the plateau checked against the momentum jump and the layers' spacing.
+        // 7: interpolated threshold crossings; snapshot means and sds of the lengths.
+        // 8: the inclusions' integrity either side of the front.
+        // 9: lower bounds where no two-phase bin lies behind; window membership.
+        // 10: interior gold share and the resolution-limited flag.
         10
     }
     fn params(&self) -> serde_yaml::Value {
