@@ -759,6 +759,19 @@ fn every_arrow_between_rooms_is_in_the_table() {
 mod checker {
     use super::*;
 
+    /// Each of `expect` begins one line of what the checker reported, and it reported
+    /// nothing else.
+    fn assert_reported_exactly(bad: &[String], expect: &[&str]) {
+        for e in expect {
+            assert!(
+                bad.iter().any(|b| b.starts_with(e)),
+                "not reported: {e}\nreported:\n{}",
+                bad.join("\n")
+            );
+        }
+        assert_eq!(bad.len(), expect.len(), "{}", bad.join("\n"));
+    }
+
     fn source(path: &str, text: &str) -> Source {
         Source {
             path: path.into(),
@@ -814,14 +827,7 @@ mod checker {
             // super::super::super from physics::eos::gas, likewise.
             "src/physics/eos/gas.rs:1: physics -> engine (crate::engine::atomic::write)",
         ];
-        for e in expect {
-            assert!(
-                bad.iter().any(|b| b.starts_with(e)),
-                "not reported: {e}\nreported:\n{}",
-                bad.join("\n")
-            );
-        }
-        assert_eq!(bad.len(), expect.len(), "{}", bad.join("\n"));
+        assert_reported_exactly(&bad, &expect);
     }
 
     /// The finer rules: stages::exact may not import stages::analysis, and
@@ -879,14 +885,7 @@ mod checker {
             "src/stages/exact/waves.rs:1: stages::exact -> stages::analysis",
             "src/stages/exact/waves.rs:1: stages::exact::waves names crate::stages::analysis::AnalysisStage",
         ];
-        for e in expect {
-            assert!(
-                bad.iter().any(|b| b.starts_with(e)),
-                "not reported: {e}\nreported:\n{}",
-                bad.join("\n")
-            );
-        }
-        assert_eq!(bad.len(), expect.len(), "{}", bad.join("\n"));
+        assert_reported_exactly(&bad, &expect);
         assert!(arrows["stages::analysis"].contains("stages::exact"));
         assert!(arrows["stages"].contains("stages::analysis"));
     }

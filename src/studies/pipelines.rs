@@ -133,17 +133,13 @@ pub fn failed(message: String) -> Failure {
     Failure::Failed(message)
 }
 
-/// The failure of a pipeline run, `what` said first when given: bad input when it
-/// names no stage (the pipeline could not start), else that stage's failure.
-pub fn run_failure(e: &EngineError, what: Option<&str>) -> Failure {
-    let message = match what {
-        Some(what) => format!("{what}: {e}"),
-        None => e.to_string(),
-    };
+/// The failure of a pipeline run: bad input when it names no stage (the pipeline
+/// could not start), else that stage's failure.
+pub fn run_failure(e: &EngineError) -> Failure {
     if e.stage.is_empty() {
-        bad(message)
+        bad(e.to_string())
     } else {
-        failed(message)
+        failed(e.to_string())
     }
 }
 

@@ -104,7 +104,7 @@ pub fn run_pipeline(
     };
     let reports = p
         .run(&store, &options, |line| note!("{line}"))
-        .map_err(|e| run_failure(&e, None))?;
+        .map_err(|e| run_failure(&e))?;
     let computed = reports
         .iter()
         .filter(|r| r.outcome != Outcome::Cached)
@@ -269,7 +269,7 @@ fn run_one(
         Ok(reports) => Ok(Ran::Done(Outputs::of(&reports))),
         Err(e) => {
             let Some(b) = e.breakdown.as_deref() else {
-                return Err(run_failure(&e, None));
+                return Err(run_failure(&e));
             };
             record_breakdown(store, p, keys, &e.stage, b)?;
             Ok(Ran::Failed(e.stage.clone(), b.clone()))

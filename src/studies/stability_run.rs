@@ -60,7 +60,7 @@ pub fn entries(
                             && stability::past_eos_limit(&r.config))
                         .then(|| stability::unanalysed(&e.message));
                         let Some(b) = e.breakdown.as_deref().or(unanalysed.as_ref()) else {
-                            return Err(run_failure(&e, Some(&what)));
+                            return Err(run_failure(&e).within(&what));
                         };
                         let path = record_breakdown(store, &p, &keys, &e.stage, b)?;
                         note!("{what}: {} failed ({}): {}", e.stage, b.kind, b.message);

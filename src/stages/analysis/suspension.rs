@@ -52,10 +52,18 @@ where
     let trajectory = scene.trajectory();
     let fluid = scene.fluid(&snapshots, &trajectory);
     let transmitted = scene.transmitted(&snapshots, &trajectory);
-    let density_from_spacing = scene.density_from_spacing(&transmitted, &mut particles)?;
+    // A slab's reference snapshot serves both of its checks against exact results (the
+    // layers' density, the L1 errors): read once.
+    let slab_reference = match transmitted.reference {
+        Some(k) if scene.slab => Some((k, (particles.snapshot)(k)?)),
+        _ => None,
+    };
+    let slab_reference = slab_reference.as_ref().map(|(k, state)| (*k, state));
+    let density_from_spacing =
+        scene.density_from_spacing(&transmitted, particles.initial, slab_reference);
     let units = Units::of(c)?;
     let comparisons = scene.comparisons(&units, &fluid, &transmitted, density_from_spacing);
-    let errors = scene.slab_errors(&snapshots, transmitted.reference, &mut particles.snapshot)?;
+    let errors = scene.slab_errors(&snapshots, slab_reference)?;
     let waves = &scene.waves;
     let front_exact = snapshots
         .iter()
@@ -424,35 +432,27 @@ impl<'a> Scene<'a> {
     /// fraction of the spacing as the water flows round the spheres, so its position,
     /// and the span of a plateau a few D long, is uncertain by ten per cent. NaN where
     /// it does not apply.
-    fn density_from_spacing<const D: usize, S>(
+    /// `initial` is the initial lattice, `reference` the slab's reference snapshot
+    /// (its index and state), whose plateau behind the shock `transmitted` gives.
+    fn density_from_spacing<const D: usize>(
         &self,
         transmitted: &Transmitted,
-        particles: &mut Particles<'_, D, S>,
-    ) -> Result<f64, String>
-    where
-        S: FnMut(usize) -> Result<State<D>, String>,
-    {
+        initial: &State<D>,
+        reference: Option<(usize, &State<D>)>,
+    ) -> f64 {
         let c = self.c;
-        Ok(match transmitted.behind {
-            Some((k, lo, hi)) if self.slab && !c.geometry.is_window() => {
+        match (transmitted.behind, reference) {
+            (Some((_, lo, hi)), Some((_, state))) if !c.geometry.is_window() => {
                 let (spacing, _, ny) = lattice_shape(&c.geometry);
                 let area = (ny as f64 * spacing).powi(D as i32 - 1);
                 let along_x = |s: &State<D>| s.particles.x.iter().map(|p| p[0]).collect();
-                let x0: Vec<f64> = along_x(particles.initial);
-                let x: Vec<f64> = along_x(&(particles.snapshot)(k)?);
+                let x0: Vec<f64> = along_x(initial);
+                let x: Vec<f64> = along_x(state);
                 let origin = -c.geometry.fluid_length;
-                Layers::new(
-                    &x0,
-                    &x,
-                    &particles.initial.particles.m,
-                    origin,
-                    spacing,
-                    area,
-                )
-                .density(lo, hi)
+                Layers::new(&x0, &x, &initial.particles.m, origin, spacing, area).density(lo, hi)
             }
             _ => f64::NAN,
-        })
+        }
     }
 
     /// Every measured value beside its analytic one: the fluid's wall shock, the
@@ -591,24 +591,22 @@ impl<'a> Scene<'a> {
 
     /// A slab has an exact whole-box solution ([`SlabExact`]) when the wave reflected
     /// into the fluid is a shock, until a wave meets a wall or comes back to the
-    /// contact: the reference snapshot's L1 errors against it, if it is that early.
+    /// contact: the reference snapshot's L1 errors against it (`reference`: the slab's
+    /// reference snapshot, index and state), if it is that early.
     fn slab_errors<const D: usize>(
         &self,
         snapshots: &[SnapshotResult],
-        reference: Option<usize>,
-        snapshot: &mut impl FnMut(usize) -> Result<State<D>, String>,
+        reference: Option<(usize, &State<D>)>,
     ) -> Result<Option<ProfileErrors>, String> {
         let c = self.c;
-        Ok(match reference {
-            Some(k) if self.slab => match SlabExact::of(c, &self.waves)? {
-                Some(exact) if snapshots[k].t <= exact.until => {
-                    let t = snapshots[k].t;
-                    Some(l1_errors(&snapshot(k)?, &scene::materials(c)?, |x| {
-                        exact.at(x, t)
-                    })?)
-                }
-                _ => None,
-            },
+        let Some((k, state)) = reference else {
+            return Ok(None);
+        };
+        Ok(match SlabExact::of(c, &self.waves)? {
+            Some(exact) if snapshots[k].t <= exact.until => {
+                let t = snapshots[k].t;
+                Some(l1_errors(state, &scene::materials(c)?, |x| exact.at(x, t))?)
+            }
             _ => None,
         })
     }
