@@ -103,12 +103,27 @@ fn study_shares_stages_and_figures_compute_nothing() {
     let (_, out, _) = mesoshock(d, &["study", "sweep.yaml", "--dry-run"]);
     assert_eq!(out.matches("): cached").count(), 3, "{out}");
     assert_eq!(out.matches("): to compute from impact").count(), 1, "{out}");
-    let (code, _, err) = mesoshock(d, &["figures", "sweep.yaml"]);
+    // What is there is still drawn, and the summary says which run is missing.
+    let out_dir = d.join("partial");
+    let (code, _, err) = mesoshock(
+        d,
+        &["figures", "sweep.yaml", "--out", out_dir.to_str().unwrap()],
+    );
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("stage impact") && err.contains("not in the cache"),
         "{err}"
     );
+    assert!(
+        err.contains("1 of its 4 runs are not in the cache yet"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_dir(out_dir.join("figures")).unwrap().count(),
+        3
+    );
+    let partial = std::fs::read_to_string(out_dir.join("studies/sweep/summary.csv")).unwrap();
+    assert_eq!(partial.matches("not computed yet").count(), 1, "{partial}");
 }
 
 /// Water onto gold in 1D, second order with van Leer at CFL 1.0: at 2000 m/s it runs

@@ -619,6 +619,18 @@ pub fn everyone<const D: usize>(
     )
 }
 
+/// The window's outflows, read back from its rows ([`WINDOW_COLS`] columns each): the
+/// time and piston position of every step in which material left through the piston
+/// (a cut, or particles let through). Each sends a wave into the window from behind,
+/// which the analysis keeps its measures ahead of.
+pub fn outflows(rows: &[f64]) -> Vec<(f64, f64)> {
+    let rows: Vec<&[f64]> = rows.chunks_exact(WINDOW_COLS).collect();
+    rows.windows(2)
+        .filter(|w| w[1][10] > w[0][10])
+        .map(|w| (w[1][0], w[1][1]))
+        .collect()
+}
+
 /// Keep the particles whose flag is set, in order.
 fn retain<const D: usize>(p: &mut Particles<D>, keep: &[bool]) {
     fn filter<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
@@ -680,4 +692,31 @@ pub fn over_everyone<const D: usize>(
         t: state.t,
         step: state.step,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{WINDOW_COLS, outflows};
+
+    /// A window row at time t with the piston at x and `left` kg gone.
+    fn row(t: f64, x: f64, left: f64) -> Vec<f64> {
+        let mut r = vec![0.0; WINDOW_COLS];
+        (r[0], r[1], r[10]) = (t, x, left);
+        r
+    }
+
+    #[test]
+    fn outflows_are_the_rows_where_mass_left() {
+        let rows: Vec<f64> = [
+            row(0.0, -1.0, 0.0),
+            row(1.0, -0.9, 0.0),
+            row(2.0, 0.5, 3.0),
+            row(3.0, 0.6, 3.0),
+            row(4.0, 0.7, 3.5),
+        ]
+        .concat();
+        assert_eq!(outflows(&rows), [(2.0, 0.5), (4.0, 0.7)]);
+        assert!(outflows(&row(0.0, 0.0, 0.0)).is_empty());
+        assert!(outflows(&[]).is_empty());
+    }
 }

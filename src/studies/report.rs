@@ -11,9 +11,9 @@ use super::convergence::Line;
 use super::sweep::Summary;
 use crate::config::PipelineConfig;
 use crate::figures::{LineOptions, Map, Panel, Series, line_panels, line_panels_with, maps};
-use crate::io::netcdf_file::read_column;
+use crate::io::netcdf_file::{read_column, read_number};
 use crate::io::particle_states::read_snapshot;
-use crate::io::profiles::{read_profiles, read_series};
+use crate::io::profiles::{ProfileSet, read_profiles, read_series};
 use crate::io::schema;
 use crate::sph::particles::State;
 use crate::stages::scene;
@@ -41,10 +41,12 @@ fn series(label: &str, x: &[f64], y: &[f64], scale: f64) -> Series {
 }
 
 /// Draw every figure of one pipeline into `dir`; the paths written (without
-/// extension: each is a .png and an .svg).
+/// extension: each is a .png and an .svg). Where the snapshots are given as times after
+/// the contact (the paper's event-aligned times), the section averages and the slices
+/// are drawn at every snapshot after it as well, named by that time
+/// (`slices_11.1ns`): the paper's Figs. 2-5 at its own times.
 pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let c = src.config;
-    let d = c.geometry.diameter;
     let set = read_profiles(src.average)?;
     let front = read_column(src.analysis, schema::FRONT_POSITION.name)?;
     let flagged = read_column(src.analysis, schema::AFTER_REFLECTION.name)?;
@@ -53,13 +55,61 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
         .rev()
         .find(|&k| flagged.get(k) == Some(&0.0))
         .unwrap_or(set.times.len().saturating_sub(1));
-    let t_ns = set.times[k] * 1e9;
-    let x: Vec<f64> = set.x.iter().map(|x| x / d).collect();
+    let front_at = |k: usize| front.get(k).copied().unwrap_or(f64::NAN);
     let mut written = vec![];
     let stem = dir.join("profiles");
+    profiles(c, &set, k, &stem, "")?;
+    written.push(stem);
+    let stem = dir.join("phase_velocities");
+    phase_velocities(c, &set, k, front_at(k), &stem)?;
+    written.push(stem);
+    let stem = dir.join("x_t");
+    x_t(c, src, &set, &stem)?;
+    written.push(stem);
+    if c.geometry.dims >= 2 {
+        let stem = dir.join("slices");
+        slices_at(src, k, front_at(k), &stem, "")?;
+        written.push(stem);
+    }
+    if let Some(stem) = length_history(src, dir)? {
+        written.push(stem);
+    }
+    if c.impact.snapshots_from_contact {
+        let contact = read_number(src.analysis, "contact_time")?;
+        for k in (0..set.times.len()).filter(|&k| set.times[k] > contact) {
+            let after = format!("{:.1} ns after the contact", (set.times[k] - contact) * 1e9);
+            let name = format!("{:.1}ns", (set.times[k] - contact) * 1e9);
+            let stem = dir.join(format!("profiles_{name}"));
+            profiles(c, &set, k, &stem, &after)?;
+            written.push(stem);
+            if c.geometry.dims >= 2 {
+                let stem = dir.join(format!("slices_{name}"));
+                slices_at(src, k, front_at(k), &stem, &after)?;
+                written.push(stem);
+            }
+        }
+    }
+    Ok(written)
+}
+
+/// The paper's Fig. 5 at snapshot `k`: section-averaged pressure, u_x and volume
+/// fractions along x; `after` (when not empty) says the time after the contact.
+fn profiles(
+    c: &PipelineConfig,
+    set: &ProfileSet,
+    k: usize,
+    stem: &Path,
+    after: &str,
+) -> Result<(), String> {
+    let d = c.geometry.diameter;
+    let x: Vec<f64> = set.x.iter().map(|x| x / d).collect();
     line_panels(
-        &stem,
-        &format!("Section averages at t = {t_ns:.3} ns (paper Fig. 5)"),
+        stem,
+        &format!(
+            "Section averages at t = {:.3} ns{} (paper Fig. 5)",
+            set.times[k] * 1e9,
+            parenthesised(after)
+        ),
         "x / D",
         &[
             Panel {
@@ -90,30 +140,62 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
                 log_y: false,
             },
         ],
-    )?;
-    written.push(stem);
-    // Phase velocities and the slip, with the thresholds that define the zone.
+    )
+}
+
+/// ", text" for a non-empty text.
+fn parenthesised(text: &str) -> String {
+    if text.is_empty() {
+        String::new()
+    } else {
+        format!(", {text}")
+    }
+}
+
+/// Phase velocities and the slip at snapshot `k`, with the thresholds that define the
+/// zone drawn over the stretch the slip is measured on (a window's profiles are NaN
+/// outside the window, whose virtual box may be a hundred times longer).
+fn phase_velocities(
+    c: &PipelineConfig,
+    set: &ProfileSet,
+    k: usize,
+    front: f64,
+    stem: &Path,
+) -> Result<(), String> {
+    let d = c.geometry.diameter;
+    let x: Vec<f64> = set.x.iter().map(|x| x / d).collect();
     let v0 = c.impact.v0;
     let (uf, um) = (
         set.field("velocity_x_fluid", k),
         set.field("velocity_x_metal", k),
     );
     let slip: Vec<f64> = uf.iter().zip(um).map(|(a, b)| (a - b).abs() / v0).collect();
+    let measured = x
+        .iter()
+        .zip(&slip)
+        .filter(|(_, s)| s.is_finite())
+        .map(|(&x, _)| x);
+    let (lo, hi) = measured
+        .clone()
+        .fold(None, |r: Option<(f64, f64)>, x| {
+            Some(r.map_or((x, x), |(lo, hi)| (lo.min(x), hi.max(x))))
+        })
+        .unwrap_or((x[0], x[x.len() - 1]));
     let mut slip_series = vec![series("|u_f - u_M| / v0", &x, &slip, 1.0)];
     for thr in &c.analysis.thresholds {
         slip_series.push(Series {
             label: format!("threshold {thr}"),
-            x: vec![x[0], x[x.len() - 1]],
+            x: vec![lo, hi],
             y: vec![*thr, *thr],
             lower_bounds: vec![],
         });
     }
-    let stem = dir.join("phase_velocities");
     line_panels(
-        &stem,
+        stem,
         &format!(
-            "Phase velocities at t = {t_ns:.3} ns, front at x = {:.2} D",
-            front.get(k).copied().unwrap_or(f64::NAN) / d
+            "Phase velocities at t = {:.3} ns, front at x = {:.2} D",
+            set.times[k] * 1e9,
+            front / d
         ),
         "x / D",
         &[
@@ -131,15 +213,18 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
                 log_y: true,
             },
         ],
-    )?;
-    written.push(stem);
-    // x-t diagram: mixture pressure and velocity over the impact's dense time series
-    // (the snapshots when the run recorded none).
+    )
+}
+
+/// x-t diagram: mixture pressure and velocity over the impact's dense time series (the
+/// snapshots when the run recorded none).
+fn x_t(c: &PipelineConfig, src: &Sources, set: &ProfileSet, stem: &Path) -> Result<(), String> {
+    let d = c.geometry.diameter;
     let dense = read_series(src.average)?;
     let (xt, what) = if dense.times.len() >= 2 {
         (&dense, format!("{} records", dense.times.len()))
     } else {
-        (&set, format!("{} snapshots", set.times.len()))
+        (set, format!("{} snapshots", set.times.len()))
     };
     let map = |title: &str, field: &str, scale: f64, colour_label: &str| Map {
         title: title.into(),
@@ -150,9 +235,8 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
             .collect(),
         colour_label: colour_label.into(),
     };
-    let stem = dir.join("x_t");
     maps(
-        &stem,
+        stem,
         &format!("x-t diagram of the section averages ({what})"),
         "x / D",
         "t (ns)",
@@ -160,27 +244,104 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
             map("mixture pressure", "pressure_mixture", 1e-9, "P (GPa)"),
             map("mixture u_x", "velocity_x_mixture", 1.0, "u_x (m/s)"),
         ],
-    )?;
-    written.push(stem);
-    if c.geometry.dims >= 2 {
-        let stem = dir.join("slices");
-        let centre = front
-            .get(k)
-            .copied()
-            .filter(|f| f.is_finite())
-            .unwrap_or(0.0);
-        match c.geometry.dims {
-            2 => slices::<2>(src, k, centre, &stem)?,
-            _ => slices::<3>(src, k, centre, &stem)?,
-        }
-        written.push(stem);
+    )
+}
+
+/// The slices of snapshot `k` centred on its front (the box's start when it has none).
+fn slices_at(src: &Sources, k: usize, front: f64, stem: &Path, after: &str) -> Result<(), String> {
+    let centre = if front.is_finite() { front } else { 0.0 };
+    match src.config.geometry.dims {
+        2 => slices::<2>(src, k, centre, stem, after),
+        _ => slices::<3>(src, k, centre, stem, after),
     }
-    Ok(written)
+}
+
+/// The relaxation lengths against time after the contact, one line per threshold (open
+/// circles: lower bounds; snapshots a reflected wave may have reached left out), over
+/// the gold's integrity behind the front: does a steady zone form, when, and how
+/// resolved are the spheres it is read from? `dir/relaxation_lengths.{png,svg}`; none
+/// where the scene has no zone (no snapshot measures a length).
+fn length_history(src: &Sources, dir: &Path) -> Result<Option<PathBuf>, String> {
+    let a = src.analysis;
+    let times = read_column(a, schema::SNAPSHOT_TIME.name)?;
+    let thresholds = read_column(a, schema::THRESHOLD.name)?;
+    let lengths = read_column(a, schema::RELAXATION_LENGTH.name)?;
+    if !lengths.iter().any(|l| l.is_finite()) || thresholds.is_empty() {
+        return Ok(None);
+    }
+    let at_least = read_column(a, schema::RELAXATION_LENGTH_AT_LEAST.name)?;
+    let flagged = read_column(a, schema::AFTER_REFLECTION.name)?;
+    let contact = read_number(a, "contact_time")?;
+    let m = thresholds.len();
+    let x: Vec<f64> = times.iter().map(|t| (t - contact) * 1e9).collect();
+    let clean = |k: usize| flagged.get(k) == Some(&0.0);
+    let lines: Vec<Series> = thresholds
+        .iter()
+        .enumerate()
+        .map(|(i, thr)| Series {
+            label: format!("|u_f - u_M| > {thr} v0"),
+            x: x.clone(),
+            y: (0..times.len())
+                .map(|k| {
+                    if clean(k) {
+                        lengths[k * m + i]
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .collect(),
+            lower_bounds: (0..times.len())
+                .map(|k| at_least[k * m + i] == 1.0)
+                .collect(),
+        })
+        .collect();
+    let share = |spec: schema::VarSpec, label: &str| -> Result<Series, String> {
+        Ok(series(label, &x, &read_column(a, spec.name)?, 1.0))
+    };
+    let integrity = vec![
+        share(
+            schema::METAL_SHARE_BEHIND,
+            "metal share of metal neighbours",
+        )?,
+        share(
+            schema::INTERIOR_METAL_BEHIND,
+            "interior metal (no fluid within 1.5 spacings)",
+        )?,
+    ];
+    let stem = dir.join("relaxation_lengths");
+    line_panels_with(
+        &stem,
+        "Relaxation lengths against time after the contact",
+        "t - t_contact (ns)",
+        &[
+            Panel {
+                y_label: "relaxation length / D".into(),
+                series: lines,
+                log_y: false,
+            },
+            Panel {
+                y_label: "gold behind the front".into(),
+                series: integrity,
+                log_y: false,
+            },
+        ],
+        LineOptions {
+            log_x: false,
+            markers: true,
+        },
+    )?;
+    Ok(Some(stem))
 }
 
 /// Density, pressure and u_x in the lattice plane nearest z = L_z / 2 (3D)
 /// over a window of 40 D along x centred on the front (the whole box if shorter).
-fn slices<const D: usize>(src: &Sources, k: usize, centre: f64, stem: &Path) -> Result<(), String> {
+fn slices<const D: usize>(
+    src: &Sources,
+    k: usize,
+    centre: f64,
+    stem: &Path,
+    after: &str,
+) -> Result<(), String> {
     let c = src.config;
     let g = &c.geometry;
     let h = g.diameter / g.particles_per_diameter as f64;
@@ -241,16 +402,18 @@ fn slices<const D: usize>(src: &Sources, k: usize, centre: f64, stem: &Path) -> 
         values,
         colour_label: label.into(),
     };
-    let plane = if D == 3 {
-        "the lattice plane nearest z = L_z / 2"
-    } else {
-        "the plane"
+    // A title that also names the time after the contact has room for less.
+    let plane = match (D, after.is_empty()) {
+        (3, true) => "the lattice plane nearest z = L_z / 2",
+        (3, false) => "z = L_z / 2",
+        _ => "the plane",
     };
     maps(
         stem,
         &format!(
-            "Particles in {plane} at t = {:.3} ns (paper Figs. 2-4)",
-            state.t * 1e9
+            "Particles in {plane}, t = {:.3} ns{} (paper Figs. 2-4)",
+            state.t * 1e9,
+            parenthesised(after)
         ),
         "x / D",
         "y / D",
@@ -262,32 +425,52 @@ fn slices<const D: usize>(src: &Sources, k: usize, centre: f64, stem: &Path) -> 
     )
 }
 
-/// The study's plot: relaxation length (in D) over the first swept parameter, one line
-/// per threshold, and per case where the study has several (a case may change more than
-/// the swept value: another material, another scheme); the top panel at each run's
-/// reference snapshot, the bottom one the mean over the snapshots that see the whole
-/// zone, which one snapshot's sphere-by-sphere noise moves less;
+/// The study's plot: relaxation length (in D) over the first swept parameter.
+/// With one group of runs (see [`line_groups`]), one line per threshold: the top panel
+/// at each run's reference snapshot, the bottom one the mean over the snapshots that
+/// see the whole zone, which one snapshot's sphere-by-sphere noise moves less. With
+/// several (cases, or a resolution study's schemes), one panel per threshold and a line
+/// per group, so that the groups can be compared: [`grouped_lines`].
 /// `dir/relaxation_length.{png,svg}`.
 pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let Some(parameter) = summary.parameters.first() else {
         return Ok(vec![]);
     };
-    let mut cases: Vec<&str> = vec![];
-    for r in &summary.rows {
-        if !cases.contains(&r.case.as_str()) {
-            cases.push(&r.case);
+    let groups = line_groups(summary);
+    let thresholds = thresholds_of(&summary.columns());
+    let stem = dir.join("relaxation_length");
+    let options = LineOptions {
+        log_x: false,
+        markers: true,
+    };
+    if groups.len() > 1 {
+        let panels: Vec<Panel> = thresholds
+            .iter()
+            .map(|t| Panel {
+                y_label: format!("L({t} v0) / D"),
+                series: grouped_lines(summary, &groups, t),
+                log_y: false,
+            })
+            .collect();
+        if !panels.is_empty() {
+            line_panels_with(
+                &stem,
+                &format!("Relaxation length over {parameter}: snapshot means (open: lower bounds)"),
+                parameter,
+                &panels,
+                options,
+            )?;
+            return Ok(vec![stem]);
         }
     }
-    let thresholds = thresholds_of(&summary.columns());
     let at_reference = thresholds
         .iter()
-        .flat_map(|t| length_lines(summary, &cases, t, ""))
+        .flat_map(|t| length_lines(summary, &groups, t, ""))
         .collect();
     let mean = thresholds
         .iter()
-        .flat_map(|t| length_lines(summary, &cases, t, "_mean"))
+        .flat_map(|t| length_lines(summary, &groups, t, "_mean"))
         .collect();
-    let stem = dir.join("relaxation_length");
     line_panels_with(
         &stem,
         &format!("Relaxation length over {parameter}"),
@@ -304,12 +487,101 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
                 log_y: false,
             },
         ],
-        LineOptions {
-            log_x: false,
-            markers: true,
-        },
+        options,
     )?;
     Ok(vec![stem])
+}
+
+/// Threshold `threshold`'s line of each group: the snapshot mean of each run, or where
+/// no snapshot saw the whole zone, the length at its reference snapshot (an open circle
+/// where that is a lower bound).
+fn grouped_lines(summary: &Summary, groups: &[LineGroup], threshold: &str) -> Vec<Series> {
+    let column = format!("relaxation_length_D_{threshold}");
+    let mean = summary.column(&format!("{column}_mean"));
+    let at_reference = summary.column(&column);
+    let bound = summary.column(&format!("{column}_is_lower_bound"));
+    groups
+        .iter()
+        .map(|g| {
+            let value = |k: usize| {
+                if mean[k].is_finite() {
+                    (mean[k], false)
+                } else {
+                    (at_reference[k], bound[k] == 1.0)
+                }
+            };
+            Series {
+                label: if g.label.is_empty() {
+                    "all runs".into()
+                } else {
+                    g.label.clone()
+                },
+                x: g.rows
+                    .iter()
+                    .map(|&k| summary.rows[k].values[0].parse().unwrap_or(f64::NAN))
+                    .collect(),
+                y: g.rows.iter().map(|&k| value(k).0).collect(),
+                lower_bounds: g.rows.iter().map(|&k| value(k).1).collect(),
+            }
+        })
+        .collect()
+}
+
+/// Runs drawn as one line: the same case and the same values of every swept parameter
+/// but the first. Its label (empty when the study has one group), and its rows.
+struct LineGroup {
+    label: String,
+    rows: Vec<usize>,
+}
+
+/// The study's line groups, in the order their first run appears; a label names the
+/// case where there are several and each other parameter that varies, by the last part
+/// of its path ("kind contact, smoothing 1.3").
+fn line_groups(summary: &Summary) -> Vec<LineGroup> {
+    let key = |k: usize| {
+        let r = &summary.rows[k];
+        (
+            r.case.clone(),
+            r.values.get(1..).unwrap_or_default().to_vec(),
+        )
+    };
+    let mut keys: Vec<(String, Vec<String>)> = vec![];
+    let mut rows: Vec<Vec<usize>> = vec![];
+    for k in 0..summary.rows.len() {
+        let kk = key(k);
+        match keys.iter().position(|x| *x == kk) {
+            Some(g) => rows[g].push(k),
+            None => {
+                keys.push(kk);
+                rows.push(vec![k]);
+            }
+        }
+    }
+    let several_cases = keys.iter().any(|(c, _)| *c != keys[0].0);
+    let others = keys.first().map_or(0, |k| k.1.len());
+    let varies: Vec<bool> = (0..others)
+        .map(|i| keys.iter().any(|(_, v)| v.get(i) != keys[0].1.get(i)))
+        .collect();
+    keys.into_iter()
+        .zip(rows)
+        .map(|((case, values), rows)| {
+            let mut parts = vec![];
+            if several_cases {
+                parts.push(case);
+            }
+            for (i, v) in values.iter().enumerate() {
+                if varies.get(i) == Some(&true) && !v.is_empty() {
+                    let path = &summary.parameters[i + 1];
+                    let name = path.rsplit('.').next().unwrap_or(path);
+                    parts.push(format!("{name} {v}"));
+                }
+            }
+            LineGroup {
+                label: parts.join(", "),
+                rows,
+            }
+        })
+        .collect()
 }
 
 /// The thresholds of the length columns "relaxation_length_D_<threshold>", in column
@@ -324,18 +596,21 @@ fn thresholds_of(columns: &[String]) -> Vec<String> {
         .collect()
 }
 
-/// One line per case of column `relaxation_length_D_<threshold><suffix>` over the first
-/// swept parameter; the reference snapshot's lengths (no suffix) mark lower bounds.
-fn length_lines(summary: &Summary, cases: &[&str], threshold: &str, suffix: &str) -> Vec<Series> {
+/// One line per group of column `relaxation_length_D_<threshold><suffix>` over the
+/// first swept parameter; the reference snapshot's lengths (no suffix) mark lower
+/// bounds.
+fn length_lines(
+    summary: &Summary,
+    groups: &[LineGroup],
+    threshold: &str,
+    suffix: &str,
+) -> Vec<Series> {
     let column = format!("relaxation_length_D_{threshold}");
     let y = summary.column(&format!("{column}{suffix}"));
     let bound = summary.column(&format!("{column}_is_lower_bound"));
-    let several = cases.len() > 1;
     let mut lines = vec![];
-    for case in cases {
-        let rows: Vec<usize> = (0..summary.rows.len())
-            .filter(|&k| summary.rows[k].case == *case)
-            .collect();
+    for group in groups {
+        let rows = &group.rows;
         let lower_bounds: Vec<bool> = rows
             .iter()
             .map(|&k| suffix.is_empty() && bound[k] == 1.0)
@@ -352,10 +627,10 @@ fn length_lines(summary: &Summary, cases: &[&str], threshold: &str, suffix: &str
         lines.push(Series {
             label: format!(
                 "{}|u_f - u_M| > {threshold} v0{}",
-                if several {
-                    format!("{case}: ")
-                } else {
+                if group.label.is_empty() {
                     String::new()
+                } else {
+                    format!("{}: ", group.label)
                 },
                 if bounded {
                     " (open circles: lower bounds)"
@@ -461,5 +736,52 @@ mod tests {
         .map(|s| s.to_string())
         .collect();
         assert_eq!(thresholds_of(&columns), ["0.1", "0.05"]);
+    }
+
+    #[test]
+    fn runs_that_differ_only_in_the_first_parameter_make_one_line() {
+        use crate::studies::sweep::Row;
+        let row = |case: &str, values: [&str; 3]| Row {
+            case: case.into(),
+            values: values.iter().map(|v| v.to_string()).collect(),
+            analysis: PathBuf::new(),
+            failure: String::new(),
+            numbers: vec![],
+        };
+        let summary = Summary {
+            parameters: vec![
+                "geometry.particles_per_diameter".into(),
+                "impact.scheme.kind".into(),
+                "impact.cfl".into(),
+            ],
+            rows: vec![
+                row("base", ["5", "contact", "0.3"]),
+                row("base", ["5", "monaghan", "0.3"]),
+                row("base", ["8", "contact", "0.3"]),
+                row("base", ["8", "monaghan", "0.3"]),
+            ],
+        };
+        let groups = line_groups(&summary);
+        let seen: Vec<(&str, &[usize])> = groups
+            .iter()
+            .map(|g| (g.label.as_str(), g.rows.as_slice()))
+            .collect();
+        // The cfl is the same in every run, so it is not named.
+        assert_eq!(
+            seen,
+            [
+                ("kind contact", &[0, 2][..]),
+                ("kind monaghan", &[1, 3][..])
+            ]
+        );
+        // One case and one swept parameter: one line, no label.
+        let single = Summary {
+            parameters: vec!["impact.v0".into()],
+            rows: vec![row("base", ["1", "", ""]), row("base", ["2", "", ""])],
+        };
+        let groups = line_groups(&single);
+        assert_eq!(groups.len(), 1);
+        assert_eq!(groups[0].label, "");
+        assert_eq!(groups[0].rows, [0, 1]);
     }
 }

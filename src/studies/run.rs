@@ -398,11 +398,37 @@ pub fn figures(file: &Path, artifacts: &Path, out: Option<&Path>) -> Result<(), 
                 results.push(RunResult::Failed { stage, breakdown });
                 continue;
             }
-            let outputs = Outputs::cached(&r.config, &store).map_err(failed)?;
-            draw(&r.config, &outputs, out).map_err(failed)?;
-            results.push(RunResult::Done(outputs.files()));
+            // A run not computed yet leaves its row empty: what is there is drawn.
+            match Outputs::cached(&r.config, &store) {
+                Ok(outputs) => {
+                    draw(&r.config, &outputs, out).map_err(failed)?;
+                    results.push(RunResult::Done(outputs.files()));
+                }
+                Err(why) => {
+                    note!("run {}/{}: {why}", k + 1, exp.runs.len());
+                    results.push(RunResult::Missing(why));
+                }
+            }
+        }
+        let missing = results
+            .iter()
+            .filter(|r| matches!(r, RunResult::Missing(_)))
+            .count();
+        if missing == results.len() {
+            return Err(failed(format!(
+                "{}: none of its {missing} runs is in the cache {}: run the study first",
+                file.display(),
+                artifacts.display()
+            )));
         }
         write_study(&exp, &results, out).map_err(failed)?;
+        if missing > 0 {
+            return Err(failed(format!(
+                "{}: {missing} of its {} runs are not in the cache yet, their rows empty (`mesoshock study` computes them)",
+                file.display(),
+                results.len()
+            )));
+        }
         Ok(())
     } else {
         let c = config::load(file).map_err(|e| bad(e.to_string()))?;

@@ -47,6 +47,8 @@ pub enum RunResult {
         /// Where and why.
         breakdown: Breakdown,
     },
+    /// Not in the cache yet (a study's figures redrawn before every run is done): why.
+    Missing(String),
 }
 
 impl RunResult {
@@ -55,6 +57,7 @@ impl RunResult {
         match self {
             Self::Done(_) => String::new(),
             Self::Failed { stage, breakdown } => describe_breakdown(stage, breakdown),
+            Self::Missing(why) => format!("not computed yet: {why}"),
         }
     }
 }

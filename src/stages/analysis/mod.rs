@@ -93,7 +93,13 @@ impl AnalysisStage {
                     initial: &initial,
                     centres: &centres,
                 };
-                suspension::findings(c, &self.params, &set, &dense, particles, phi)?
+                // The window's outflows, each a wave sent in from behind.
+                let outflows = if c.geometry.is_window() {
+                    window::outflows(&read_column(impact, schema::WINDOW.name)?)
+                } else {
+                    vec![]
+                };
+                suspension::findings(c, &self.params, &set, &dense, particles, phi, &outflows)?
             }
             SceneKind::Column => column::findings(c, &self.params, &set, snapshot)?,
             SceneKind::ShockTube => tube::findings(c, &self.params, &set, snapshot)?,
@@ -119,7 +125,8 @@ impl Stage for AnalysisStage {
         // 8: the inclusions' integrity either side of the front.
         // 9: lower bounds where no two-phase bin lies behind; window membership.
         // 10: interior gold share and the resolution-limited flag.
-        10
+        // 11: a window's zones and plateaus end where its outflows' waves can be.
+        11
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");

@@ -35,7 +35,8 @@ pub struct Particles<'a, const D: usize, S> {
 }
 
 /// The analysis of profiles `set` (at the snapshots) and `dense` (the dense time
-/// series), and of `particles`, for a scene of realised volume fraction `phi`.
+/// series), and of `particles`, for a scene of realised volume fraction `phi`;
+/// `outflows` are a window's ([`crate::stages::window::outflows`]; none in a full box).
 pub fn findings<const D: usize, S>(
     c: &PipelineConfig,
     params: &AnalysisParams,
@@ -43,11 +44,13 @@ pub fn findings<const D: usize, S>(
     dense: &ProfileSet,
     mut particles: Particles<'_, D, S>,
     phi: f64,
+    outflows: &[(f64, f64)],
 ) -> Result<Findings, String>
 where
     S: FnMut(usize) -> Result<State<D>, String>,
 {
-    let scene = Scene::new(c, params, Waves::of(c, phi)?, set, dense);
+    let mut scene = Scene::new(c, params, Waves::of(c, phi)?, set, dense);
+    scene.outflows = outflows;
     let snapshots = scene.snapshot_results(&mut particles)?;
     let trajectory = scene.trajectory();
     let fluid = scene.fluid(&snapshots, &trajectory);
@@ -61,8 +64,50 @@ where
     let slab_reference = slab_reference.as_ref().map(|(k, state)| (*k, state));
     let density_from_spacing =
         scene.density_from_spacing(&transmitted, particles.initial, slab_reference);
+    // No compaction, for the material the plateau behind the zone holds: its own metal
+    // fraction before the shock (a window's or a narrow box's realised phi varies along
+    // x by several per cent, so the box's mean is not that material's).
+    let uncompacted = match transmitted.behind {
+        Some((k, lo, hi)) if !scene.slab => {
+            let state = (particles.snapshot)(k)?;
+            let phi_there = initial_metal_fraction(particles.initial, &state, lo, hi);
+            if phi_there.is_finite() {
+                Waves::of(c, phi_there)?.metal_fraction_behind
+            } else {
+                f64::NAN
+            }
+        }
+        _ => f64::NAN,
+    };
+    // The equilibrium shock speed of the suspension the front crossed while its speed
+    // was fitted: at the box's mean phi, a narrow cross-section's denser or sparser
+    // stretch would read as a slower or faster wave.
+    let crossed_speed = match (transmitted.fitted.first(), transmitted.fitted.last()) {
+        (Some(&(t1, x1)), Some(&(t2, x2))) if !scene.slab && t2 > t1 => {
+            // Unshocked material at x at time t started at x + v0 t.
+            let v0 = c.impact.v0;
+            let phi_crossed = initial_metal_fraction(
+                particles.initial,
+                particles.initial,
+                x1 + v0 * t1,
+                x2 + v0 * t2,
+            );
+            if phi_crossed.is_finite() {
+                Waves::of(c, phi_crossed)?.mixture_shock_speed
+            } else {
+                f64::NAN
+            }
+        }
+        _ => f64::NAN,
+    };
     let units = Units::of(c)?;
-    let comparisons = scene.comparisons(&units, &fluid, &transmitted, density_from_spacing);
+    let comparisons = scene.comparisons(
+        &units,
+        &fluid,
+        &transmitted,
+        density_from_spacing,
+        [uncompacted, crossed_speed],
+    );
     let errors = scene.slab_errors(&snapshots, slab_reference)?;
     let waves = &scene.waves;
     let front_exact = snapshots
@@ -111,6 +156,9 @@ struct Scene<'a> {
     slab: bool,
     /// From when on every result may feel the right wall, s.
     wall_reached_at: f64,
+    /// A window's outflows: when and where material left through its piston (t in s,
+    /// x in m), each the source of a wave into the window from behind.
+    outflows: &'a [(f64, f64)],
 }
 
 /// The fluid's wall shock, measured before the contact.
@@ -128,6 +176,8 @@ struct Transmitted {
     reference: Option<usize>,
     /// Wall-frame shock speed, m/s.
     speed: f64,
+    /// The (t, front) points it is fitted to.
+    fitted: Vec<(f64, f64)>,
     /// Behind the zone and ahead of the front: (snapshot, from, to) in m.
     behind: Option<(usize, f64, f64)>,
     ahead: Option<(usize, f64, f64)>,
@@ -153,6 +203,7 @@ impl<'a> Scene<'a> {
             margin: params.margin * d,
             slab: c.geometry.is_slab(),
             wall_reached_at: f64::INFINITY,
+            outflows: &[],
         };
         scene.wall_reached_at = [scene.first_near_wall(dense), scene.first_near_wall(set)]
             .into_iter()
@@ -186,6 +237,27 @@ impl<'a> Scene<'a> {
             .map(|k| profiles.times[k])
     }
 
+    /// How far the waves a window's outflows send in from behind can have come by time
+    /// `t`, m: the farthest, each moving forward from the piston where material left at
+    /// the bound [`Waves::signal_speed`]; -inf before anything has left (and in a full
+    /// box). A cut through the disordered material far behind the zone disturbs what
+    /// lies next to the piston (docs/window.md), so nothing is measured behind this.
+    fn rear_disturbance(&self, t: f64) -> f64 {
+        rear_disturbance(self.outflows, self.waves.signal_speed, t)
+    }
+
+    /// The back of what a snapshot at time `t` measures: the contact, or in a window
+    /// whose piston has let material out, the rear disturbance where it lies ahead.
+    fn back(&self, t: f64) -> f64 {
+        self.waves.contact_position(t).max(self.rear_disturbance(t))
+    }
+
+    /// Whether the snapshot's stretch behind its zone, where the plateaus are measured,
+    /// is clear of a window's rear disturbance (always, in a full box).
+    fn clear_behind(&self, s: &SnapshotResult) -> bool {
+        self.rear_disturbance(s.t) + self.margin < s.front - s.zone() * self.d - self.margin
+    }
+
     /// Whether a wave reflected from a wall may have reached anything within `behind`
     /// of the front at time `t`.
     fn reflected(&self, t: f64, behind: f64) -> bool {
@@ -215,8 +287,8 @@ impl<'a> Scene<'a> {
         let mut snapshots = Vec::new();
         for (k, &t) in set.times.iter().enumerate() {
             let front = front_at(waves, &set.x, set.field("velocity_x_mixture", k), t);
-            let contact = waves.contact_position(t);
-            let zones = self.zones(k, t, front, contact);
+            let back = self.back(t);
+            let zones = self.zones(k, t, front, back);
             let state = (particles.snapshot)(k)?;
             let (shape_behind, shape_ahead) = mean_shapes(&membership, &shapes0, &state, front, d);
             let mut result = SnapshotResult {
@@ -229,12 +301,12 @@ impl<'a> Scene<'a> {
                 shape_ahead,
                 integrity: integrity_around(&state, &owner, front, d, spacing, &domain)?,
             };
-            // Every result of a snapshot is measured between the contact and the front:
-            // the zone behind the front, and behind it the plateau (in a slab, the metal
-            // with no zone), which is sampled back to the contact. So the whole of it
-            // must be clear of reflected waves.
-            let reach = if front > contact {
-                front - contact
+            // Every result of a snapshot is measured between the contact (or a window's
+            // rear disturbance) and the front: the zone behind the front, and behind it
+            // the plateau (in a slab, the metal with no zone), which is sampled back to
+            // there. So the whole of it must be clear of reflected waves.
+            let reach = if front > back {
+                front - back
             } else {
                 result.zone() * d + self.margin
             };
@@ -244,22 +316,23 @@ impl<'a> Scene<'a> {
         Ok(snapshots)
     }
 
-    /// Snapshot `k`'s relaxation length for each threshold, in D (NaN before the
-    /// front has passed the contact, and in a slab).
-    fn zones(&self, k: usize, t: f64, front: f64, contact: f64) -> Vec<ZoneLength> {
+    /// Snapshot `k`'s relaxation length for each threshold, in D, looking behind the
+    /// front back to `back` ([`Self::back`]; NaN before the front has passed the
+    /// contact, and in a slab).
+    fn zones(&self, k: usize, t: f64, front: f64, back: f64) -> Vec<ZoneLength> {
         let set = self.set;
         let in_suspension = t > self.waves.contact_time;
         self.params
             .thresholds
             .iter()
             .map(|thr| {
-                if in_suspension && front > contact && !self.slab {
+                if in_suspension && front > back && !self.slab {
                     let z = relaxation_length(
                         &set.x,
                         set.field("velocity_x_fluid", k),
                         set.field("velocity_x_metal", k),
                         front,
-                        contact + self.margin,
+                        back + self.margin,
                         thr * self.v0,
                     );
                     ZoneLength {
@@ -350,7 +423,9 @@ impl<'a> Scene<'a> {
     }
 
     /// The transmitted wave: the reference snapshot (the last unflagged one with the
-    /// front inside the suspension, else the last with the front inside it), the
+    /// front inside the suspension and, in a window, room behind its zone clear of the
+    /// rear disturbance; else the last unflagged one; else the last with the front
+    /// inside the suspension), the
     /// shock speed (fitted to the dense series where it has two usable points, else
     /// to the unflagged snapshots' fronts), and the stretches behind the zone and
     /// ahead of the front its plateaus are measured over.
@@ -378,32 +453,30 @@ impl<'a> Scene<'a> {
                     && s.front > waves.contact_position(s.t) + 2.0 * margin
             })
             .collect();
-        let reference = inside
-            .iter()
-            .rev()
-            .find(|&&k| !snapshots[k].reflected)
+        let unflagged = || inside.iter().rev().filter(|&&k| !snapshots[k].reflected);
+        let reference = unflagged()
+            .find(|&&k| self.clear_behind(&snapshots[k]))
+            .or_else(|| unflagged().next())
             .or(inside.last())
             .copied();
         let contact_origin = (
             waves.contact_time,
             waves.contact_position(waves.contact_time),
         );
-        let speed = if dense_suspension.len() >= 2 {
-            speed(&dense_suspension, contact_origin)
+        let fitted = if dense_suspension.len() >= 2 {
+            dense_suspension
         } else {
-            speed(
-                &inside
-                    .iter()
-                    .filter(|&&k| !snapshots[k].reflected)
-                    .map(|&k| (snapshots[k].t, snapshots[k].front))
-                    .collect::<Vec<_>>(),
-                contact_origin,
-            )
+            inside
+                .iter()
+                .filter(|&&k| !snapshots[k].reflected)
+                .map(|&k| (snapshots[k].t, snapshots[k].front))
+                .collect()
         };
+        let speed = speed(&fitted, contact_origin);
         let (behind, ahead) = reference.map_or((None, None), |k| {
             let s = &snapshots[k];
             let zone = s.zone() * self.d;
-            let back = waves.contact_position(s.t) + margin;
+            let back = self.back(s.t) + margin;
             let wall = self.c.geometry.suspension_length - self.v0 * s.t;
             (
                 Some((k, back, (s.front - zone - margin).max(back))),
@@ -413,6 +486,7 @@ impl<'a> Scene<'a> {
         Transmitted {
             reference,
             speed,
+            fitted,
             behind,
             ahead,
         }
@@ -459,14 +533,20 @@ impl<'a> Scene<'a> {
     /// transmitted wave and the plateau behind it (with its pressure from the
     /// momentum jump across the steady wave, P_b = P_a + rho_a (U - u_a) (u_b - u_a),
     /// for the measured shock speed and velocities), each phase's pressure and the
-    /// metal fraction either side in a suspension, the layers' density in a slab.
+    /// metal fraction either side in a suspension, the layers' density in a slab. In a
+    /// suspension, `same_material` holds the exact values for the material itself (the
+    /// box's realised phi varies along x): the metal fraction behind the zone with no
+    /// compaction of the material there, and the equilibrium shock speed of the
+    /// suspension the front crossed.
     fn comparisons(
         &self,
         units: &Units,
         fluid: &Fluid,
         transmitted: &Transmitted,
         density_from_spacing: f64,
+        same_material: [f64; 2],
     ) -> Vec<Comparison> {
+        let [uncompacted, crossed_speed] = same_material;
         let (waves, slab) = (&self.waves, self.slab);
         let (behind_zone, ahead_zone) = (transmitted.behind, transmitted.ahead);
         let behind = |name: &str| self.plateau(name, behind_zone);
@@ -550,6 +630,20 @@ impl<'a> Scene<'a> {
             return comparisons;
         }
         let g = &self.c.geometry;
+        let after_speed = comparisons
+            .iter()
+            .position(|c| c.name == "mixture_shock_speed")
+            .map_or(comparisons.len(), |k| k + 1);
+        comparisons.insert(
+            after_speed,
+            Comparison {
+                name: "mixture_shock_speed_same_material",
+                label: "  against the Hugoniot of the suspension it crossed".into(),
+                scale: 1.0,
+                simulated: transmitted.speed,
+                exact: crossed_speed,
+            },
+        );
         comparisons.extend([
             // Each phase's own volume-weighted pressure behind the zone: at equilibrium
             // both are the mixture's, and apart they say how far from it the phases
@@ -585,6 +679,13 @@ impl<'a> Scene<'a> {
                 simulated: behind("volume_fraction_metal"),
                 exact: waves.metal_fraction_behind,
             },
+            Comparison {
+                name: "metal_fraction_behind_same_material",
+                label: "  against no compaction of the material there".into(),
+                scale: 1.0,
+                simulated: behind("volume_fraction_metal"),
+                exact: uncompacted,
+            },
         ]);
         comparisons
     }
@@ -609,5 +710,85 @@ impl<'a> Scene<'a> {
             }
             _ => None,
         })
+    }
+}
+
+/// The metal share of the initial volume (mass over initial density) of the particles
+/// that lie between `lo` and `hi` in `state` (the same particle axis as `initial`; a
+/// window's absent particles have NaN positions); NaN where none does.
+fn initial_metal_fraction<const D: usize>(
+    initial: &State<D>,
+    state: &State<D>,
+    lo: f64,
+    hi: f64,
+) -> f64 {
+    let (p0, p) = (&initial.particles, &state.particles);
+    let (mut metal, mut all) = (0.0, 0.0);
+    for i in 0..p.len().min(p0.len()) {
+        let x = p.x[i][0];
+        if x >= lo && x <= hi {
+            let v = p0.m[i] / p0.rho[i];
+            all += v;
+            if p0.material[i] == 1 {
+                metal += v;
+            }
+        }
+    }
+    metal / all
+}
+
+/// How far the waves from `outflows` ((t, x) of each) moving forward at `signal_speed`
+/// can have come by time `t`: -inf before the first.
+fn rear_disturbance(outflows: &[(f64, f64)], signal_speed: f64, t: f64) -> f64 {
+    outflows
+        .iter()
+        .filter(|o| o.0 < t)
+        .map(|&(t0, x0)| x0 + signal_speed * (t - t0))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{initial_metal_fraction, rear_disturbance};
+    use crate::sph::Vector;
+    use crate::sph::particles::{Particles, State};
+
+    #[test]
+    fn the_initial_metal_fraction_is_of_the_particles_there_now() {
+        // Four particles of equal volume 1 (m = rho), two of them metal; the second
+        // metal one has moved out of [0, 1], and the fourth is absent (NaN).
+        let at = |x: f64| Vector::<1>::new(x);
+        let initial = State::new(Particles {
+            x: vec![at(0.1), at(0.2), at(0.3), at(0.4)],
+            v: vec![at(0.0); 4],
+            m: vec![1000.0, 19300.0, 19300.0, 1000.0],
+            rho: vec![1000.0, 19300.0, 19300.0, 1000.0],
+            e_tot: vec![0.0; 4],
+            material: vec![0, 1, 1, 0],
+        });
+        let mut now = initial.clone();
+        now.particles.x = vec![at(0.5), at(0.6), at(1.5), at(f64::NAN)];
+        assert_eq!(initial_metal_fraction(&initial, &now, 0.0, 1.0), 0.5);
+        assert_eq!(initial_metal_fraction(&initial, &now, 0.0, 2.0), 2.0 / 3.0);
+        assert!(initial_metal_fraction(&initial, &now, 5.0, 6.0).is_nan());
+    }
+
+    #[test]
+    fn the_rear_disturbance_is_the_farthest_outflow_wave() {
+        // Two cuts: at 1 ns at x = 0 and at 2 ns at 1 um, waves at 5000 m/s.
+        let outflows = [(1e-9, 0.0), (2e-9, 1e-6)];
+        assert_eq!(
+            rear_disturbance(&outflows, 5000.0, 0.5e-9),
+            f64::NEG_INFINITY
+        );
+        assert_eq!(rear_disturbance(&outflows, 5000.0, 1e-9), f64::NEG_INFINITY);
+        // 1.5 ns: only the first, 0.5 ns on: 2.5 um.
+        assert!((rear_disturbance(&outflows, 5000.0, 1.5e-9) - 2.5e-6).abs() < 1e-18);
+        // 3 ns: the first has come 10 um, the second 1 + 5 um.
+        assert!((rear_disturbance(&outflows, 5000.0, 3e-9) - 10e-6).abs() < 1e-18);
+        // A later cut far enough ahead leads.
+        let ahead = [(1e-9, 0.0), (2e-9, 8e-6)];
+        assert!((rear_disturbance(&ahead, 5000.0, 3e-9) - 13e-6).abs() < 1e-18);
+        assert_eq!(rear_disturbance(&[], 5000.0, 3e-9), f64::NEG_INFINITY);
     }
 }
