@@ -9,7 +9,7 @@
 use crate::config::{OrderName, PipelineConfig, resolve};
 use crate::io::schema::PROFILE_VARS;
 use crate::physics::hugoniot::shock_from_reference;
-use crate::physics::mixture::contact_time;
+use crate::physics::mixture::{contact_time, transmitted_shock_at_reference};
 use std::fmt;
 
 /// Solver memory per particle in 3D, bytes: the peak of a step, state plus scratch
@@ -57,6 +57,9 @@ pub struct Estimate {
     pub snapshots: f64,
     /// Steps to t_end.
     pub steps: f64,
+    /// Particles held on average over the steps: all of them in a full box; in a
+    /// window fewer than at its peak, as it fills while the front advances.
+    pub mean_held: f64,
     /// Wall time of the impact at the measured throughput, s.
     pub seconds: f64,
     /// Threads the time is for.
@@ -110,14 +113,22 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
     // (and a diameter more, the slack before a cut) of the front, compressed, and
     // `ahead` of it, or its start; every layer of the suspension may have entered it
     // by the end (the output's particle axis).
-    let (steps, held, everyone) = match &g.window {
-        None => (full_steps, particles, particles),
+    let (steps, held, mean_held, everyone) = match &g.window {
+        None => (full_steps, particles, particles, particles),
         Some(w) => {
             let peak = ((w.behind + g.diameter) * WINDOW_COMPRESSION + w.ahead) / spacing;
             let start = ((w.fluid / spacing).round() + (w.ahead / spacing).ceil()).max(1.0);
+            let peak = peak.max(start).min(nx);
+            // The front sweeps the suspension at its shock speed relative to it (the
+            // equilibrium mixture's); where that is not known, take the window full.
+            let metal = resolve(&g.metal, &c.materials);
+            let sweep = metal
+                .and_then(|m| transmitted_shock_at_reference(&fluid, &m, g.phi, i.v0).ok())
+                .map_or(f64::INFINITY, |t| t.mixture.us / spacing);
             (
                 (i.t_end - contact) / dt(suspension),
-                peak.max(start).min(nx) * per_layer,
+                peak * per_layer,
+                mean_layers(start, sweep, peak, i.t_end - contact) * per_layer,
                 ((w.fluid / spacing).round() + (g.suspension_length / spacing).round()) * per_layer,
             )
         }
@@ -158,10 +169,26 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
         outputs: output + 2.0 * (per_snapshot + n * 9.0) + 2.0 * profiles,
         snapshots,
         steps,
-        seconds: steps * n / rate,
+        mean_held,
+        seconds: steps * mean_held / rate,
         threads: threads.max(1),
         full_box: g.window.map(|_| (particles, full_steps)),
     })
+}
+
+/// The lattice layers a window holds on average over `duration` seconds: `start` at
+/// first, `sweep` more a second as the front advances, at most `peak`.
+fn mean_layers(start: f64, sweep: f64, peak: f64, duration: f64) -> f64 {
+    if start >= peak || duration <= 0.0 {
+        return start.min(peak);
+    }
+    // The window is full from `full` seconds on.
+    let full = (peak - start) / sweep;
+    if duration <= full {
+        start + 0.5 * sweep * duration
+    } else {
+        (0.5 * (start + peak) * full + peak * (duration - full)) / duration
+    }
 }
 
 /// A duration in the largest unit that keeps it above 1.
@@ -225,7 +252,7 @@ impl fmt::Display for Estimate {
             f,
             "impact: about {:.2e} steps, {:.2e} particle-steps: about {} on {} thread{} at the measured throughput (estimate good to about a factor of two)",
             self.steps,
-            self.steps * self.particles,
+            self.steps * self.mean_held,
             duration(self.seconds),
             self.threads,
             if self.threads == 1 { "" } else { "s" }
@@ -237,8 +264,8 @@ impl fmt::Display for Estimate {
                 count(particles),
                 steps,
                 steps * particles,
-                steps * particles / (self.steps * self.particles),
-                duration(self.seconds * steps * particles / (self.steps * self.particles))
+                steps * particles / (self.steps * self.mean_held),
+                duration(self.seconds * steps * particles / (self.steps * self.mean_held))
             )?;
         }
         Ok(())
@@ -271,6 +298,34 @@ mod tests {
         let e = estimate(&pipeline("experiments/paper-full.yaml"), 2).unwrap();
         assert_eq!(e.shape, (6750.0, 60.0));
         assert_eq!(e.particles, 24_300_000.0);
+    }
+
+    #[test]
+    fn a_window_holds_on_average_what_it_has_filled() {
+        // Starting with 10 layers, 5 more a second, at most 20: full after 2 s.
+        assert_eq!(mean_layers(10.0, 5.0, 20.0, 1.0), 12.5);
+        assert_eq!(mean_layers(10.0, 5.0, 20.0, 2.0), 15.0);
+        // 2 s filling (mean 15), then 2 s full.
+        assert_eq!(mean_layers(10.0, 5.0, 20.0, 4.0), 17.5);
+        assert_eq!(mean_layers(10.0, f64::INFINITY, 20.0, 4.0), 20.0);
+        assert_eq!(mean_layers(30.0, 5.0, 20.0, 4.0), 20.0);
+    }
+
+    /// The paper's window to 6 ns after the contact at 5 per D (a 3 D cross-section):
+    /// its impact did 1545 steps and 3.27e7 particle-steps, holding 33 300 at most.
+    #[test]
+    fn an_early_window_is_costed_as_it_fills() {
+        let mut c = pipeline("experiments/paper-window.yaml");
+        c.geometry.cross_section = 3.0e-6;
+        c.impact.t_end = 54.8e-9;
+        c.impact.snapshots = vec![0.8e-9, 2.0e-9, 3.0e-9, 4.0e-9, 5.0e-9, 6.0e-9];
+        let e = estimate(&c, 2).unwrap();
+        let work = e.steps * e.mean_held;
+        assert!(
+            (work / 3.27e7 - 1.0).abs() < 0.5,
+            "{work:.3e} particle-steps"
+        );
+        assert!((e.steps / 1545.0 - 1.0).abs() < 0.5, "{} steps", e.steps);
     }
 
     #[test]
