@@ -1,0 +1,12 @@
+# Relaxation length over the volume fraction of gold, in the paper's window
+# (paper-window.yaml: 2000 m/s, the 4 D x 4 D cross-section, 5 per D, h = 1.3 d, the
+# centred energy split), so that the zones the full-box sweep (phi-sweep.yaml) could
+# only bound at phi 0.1 and 0.2 are measured. Each run goes to 8 ns after the shock
+# enters the suspension, before the piston's first cut. Random sequential addition
+# jams before 0.35 in this cross-section, so 0.34 is the largest value.
+base: paper-window.yaml
+set:
+  impact.t_end: 56.8e-9
+  impact.snapshots: [0.8e-9, 2.0e-9, 3.0e-9, 4.0e-9, 5.0e-9, 6.0e-9, 8.0e-9]
+sweep:
+  geometry.phi: [0.1, 0.2, 0.3, 0.34]
