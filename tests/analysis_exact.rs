@@ -6,7 +6,7 @@
 use mesoshock::config;
 use mesoshock::engine::runner::RunOptions;
 use mesoshock::engine::store::Store;
-use mesoshock::io::netcdf_file::{read_column, read_number};
+use mesoshock::io::netcdf_file::{global_attributes, read_column, read_number};
 use mesoshock::stages::registry;
 use std::path::{Path, PathBuf};
 
@@ -79,8 +79,18 @@ fn analysis_of_a_1d_run_matches_the_hugoniot_in_the_water() {
     // follows the layers, not a shock); they are pinned at the values measured, to
     // max(3 x 0, 0.05 %): the run is deterministic, so any change is a change of the
     // code, and must show here.
+    // The front sweeps too little suspension before the wall's reflection for a speed
+    // (it was -118 m/s, a fit to the layers' first motion): not measured, and why.
+    let speed = read_number(analysis, "mixture_shock_speed_simulated").unwrap();
+    assert!(speed.is_nan(), "{speed}");
+    let why = global_attributes(analysis)
+        .unwrap()
+        .into_iter()
+        .find(|(n, _)| n == "mixture_shock_speed_not_measured")
+        .map(|(_, v)| v)
+        .unwrap_or_default();
+    assert!(why.contains("a speed needs 3 D"), "{why}");
     for (name, simulated, exact) in [
-        ("mixture_shock_speed", -1.184453e2, 1328.504576),
         ("mixture_pressure", 3.318273e10, 2.371655e10),
         ("metal_fraction_behind", 1.0, 0.3489127),
     ] {

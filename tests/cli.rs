@@ -29,6 +29,20 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
     let (code, _, err) = mesoshock(dir.path(), &["run"]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("geometry: computing"), "{err}");
+    // Every row of the analysis' table is a number, or says in words why it is not.
+    let table: Vec<&str> = err
+        .lines()
+        .skip_while(|l| !l.contains("quantity"))
+        .skip(1)
+        .take_while(|l| !l.trim_start().starts_with("t = "))
+        .collect();
+    assert!(table.len() > 5, "{err}");
+    for row in &table {
+        assert!(!row.contains("NaN"), "{row}");
+        if let Some((_, why)) = row.split_once("not measured") {
+            assert!(why.split_whitespace().count() > 3, "no reason: {row}");
+        }
+    }
     let (code, out, err) = mesoshock(dir.path(), &["run", "--threads", "1"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("nothing to compute"), "{out}");

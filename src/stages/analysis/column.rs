@@ -156,5 +156,6 @@ pub fn findings<const D: usize>(
         units,
         trajectory: vec![],
         extra: vec![("fluid_pressure_oscillation", fluid_oscillation)],
+        unmeasured: vec![],
     })
 }

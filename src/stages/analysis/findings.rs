@@ -159,6 +159,9 @@ pub struct Findings {
     /// oscillation behind the wall shock (`fluid_pressure_oscillation`, [`oscillation`]
     /// over the window the fluid plateau is measured in).
     pub extra: Vec<(&'static str, f64)>,
+    /// Why a comparison has no simulated value, by its name: the report prints the
+    /// reason in its row, the output as the text attribute `<name>_not_measured`.
+    pub unmeasured: Vec<(&'static str, String)>,
 }
 
 /// The note on the paper's pressure, for a water scene: the paper's 7.5 GPa against

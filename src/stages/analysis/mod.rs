@@ -126,7 +126,8 @@ impl Stage for AnalysisStage {
         // 9: lower bounds where no two-phase bin lies behind; window membership.
         // 10: interior gold share and the resolution-limited flag.
         // 11: a window's zones and plateaus end where its outflows' waves can be.
-        11
+        // 12: a shock speed only over 3 D of suspension; why a value is not measured.
+        12
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");

@@ -67,7 +67,12 @@ impl AnalysisStage {
             numbers.push(("l1_error_velocity".into(), e.velocity));
             numbers.push(("l1_error_pressure".into(), e.pressure));
         }
-        let attrs = output_attributes(self.name(), ctx.key, &self.params, &f.notes)?;
+        let mut attrs = output_attributes(self.name(), ctx.key, &self.params, &f.notes)?;
+        attrs.extend(
+            f.unmeasured
+                .iter()
+                .map(|(name, why)| (format!("{name}_not_measured"), why.clone())),
+        );
         let per = |get: &dyn Fn(&SnapshotResult) -> f64| {
             f.snapshots.iter().map(get).collect::<Vec<f64>>()
         };
@@ -201,14 +206,47 @@ pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
         "exact",
         "diff"
     );
+    // The rows read at the reference snapshot are marked when a reflected wave may
+    // have reached it (all but the fluid's, measured before the contact, and the
+    // speed, fitted over the clean records).
+    let disturbed = f.reference.is_some_and(|k| f.snapshots[k].reflected);
     for c in &f.comparisons {
-        note!(
-            "  {:<56} {:>12.4} {:>12.4} {:>+8.2}%",
-            c.label,
-            c.simulated * c.scale,
-            c.exact * c.scale,
-            100.0 * c.relative_difference()
-        );
+        let exact = if c.exact.is_finite() {
+            format!("{:>12.4}", c.exact * c.scale)
+        } else {
+            format!("{:>12}", "n/a")
+        };
+        if !c.simulated.is_finite() {
+            let why = f
+                .unmeasured
+                .iter()
+                .find(|(name, _)| *name == c.name)
+                .map_or("", |(_, why)| why.as_str());
+            note!("  {:<56} {:>12} {exact}  {why}", c.label, "not measured");
+            continue;
+        }
+        let mark = if disturbed
+            && !c.name.starts_with("fluid_")
+            && !c.name.starts_with("mixture_shock_speed")
+        {
+            " [after reflection]"
+        } else {
+            ""
+        };
+        if c.exact.is_finite() {
+            note!(
+                "  {:<56} {:>12.4} {exact} {:>+8.2}%{mark}",
+                c.label,
+                c.simulated * c.scale,
+                100.0 * c.relative_difference()
+            );
+        } else {
+            note!(
+                "  {:<56} {:>12.4} {exact}{mark}",
+                c.label,
+                c.simulated * c.scale
+            );
+        }
     }
     if let (Some(e), Some(k)) = (&f.errors, f.reference) {
         note!(
@@ -235,6 +273,20 @@ pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
                 })
                 .collect();
             let [b, a] = &s.integrity;
+            if s.lengths.iter().all(|l| l.is_nan()) {
+                // No zone yet: only the unshocked inclusions to describe.
+                line += &format!(
+                    ", no zone yet (the front is not in the suspension); ahead: aspect \
+                     {:.3}, metal share of metal neighbours {:.2}, isolated {:.2}, fragments \
+                     an inclusion {:.2}, interior {:.2}",
+                    s.shape_ahead, a.metal_share, a.isolated, a.fragments, a.interior
+                );
+                if s.reflected {
+                    line += " [after reflection]";
+                }
+                note!("{line}");
+                continue;
+            }
             line += &format!(
                 ", {}, aspect behind {:.3} ahead {:.3}, metal share of metal neighbours \
                  behind {:.2} ahead {:.2}, isolated {:.2} / {:.2}, fragments an inclusion \
@@ -264,7 +316,11 @@ pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
         let spreads: Vec<String> = thresholds
             .iter()
             .zip(spreads)
-            .map(|(t, z)| format!("L({t}) = {:.2} +- {:.2} D over {}", z.mean, z.sd, z.count))
+            .map(|(t, z)| match z.count {
+                0 => format!("L({t}): no snapshot"),
+                1 => format!("L({t}) = {:.2} D from one", z.mean),
+                n => format!("L({t}) = {:.2} +- {:.2} D over {n}", z.mean, z.sd),
+            })
             .collect();
         note!(
             "  mean and sd over the clean snapshots that see the whole zone: {}",

@@ -101,6 +101,7 @@ where
         _ => f64::NAN,
     };
     let units = Units::of(c)?;
+    let unmeasured = scene.unmeasured(&units, &snapshots, &transmitted);
     let comparisons = scene.comparisons(
         &units,
         &fluid,
@@ -108,6 +109,13 @@ where
         density_from_spacing,
         [uncompacted, crossed_speed],
     );
+    // Reasons only for what has no value.
+    let mut unmeasured = unmeasured;
+    unmeasured.retain(|(name, _)| {
+        comparisons
+            .iter()
+            .any(|c| c.name == *name && !c.simulated.is_finite())
+    });
     let errors = scene.slab_errors(&snapshots, slab_reference)?;
     let waves = &scene.waves;
     let front_exact = snapshots
@@ -135,6 +143,7 @@ where
         units,
         trajectory,
         extra: vec![("fluid_pressure_oscillation", fluid.oscillation)],
+        unmeasured,
         snapshots,
     })
 }
@@ -174,7 +183,8 @@ struct Fluid {
 struct Transmitted {
     /// The snapshot the headline results come from.
     reference: Option<usize>,
-    /// Wall-frame shock speed, m/s.
+    /// Wall-frame shock speed, m/s (NaN where the front sweeps too little suspension
+    /// to say: [`MIN_SWEPT`]).
     speed: f64,
     /// The (t, front) points it is fitted to.
     fitted: Vec<(f64, f64)>,
@@ -256,6 +266,74 @@ impl<'a> Scene<'a> {
     /// is clear of a window's rear disturbance (always, in a full box).
     fn clear_behind(&self, s: &SnapshotResult) -> bool {
         self.rear_disturbance(s.t) + self.margin < s.front - s.zone() * self.d - self.margin
+    }
+
+    /// The unshocked suspension, m, the front sweeps between the first and the last of
+    /// `fronts` ((t, x) each; the suspension ahead moves at -v0).
+    fn swept(&self, fronts: &[(f64, f64)]) -> f64 {
+        match (fronts.first(), fronts.last()) {
+            (Some(&(t1, x1)), Some(&(t2, x2))) => (x2 + self.v0 * t2) - (x1 + self.v0 * t1),
+            _ => 0.0,
+        }
+    }
+
+    /// Why each comparison that has no simulated value has none, by name.
+    fn unmeasured(
+        &self,
+        units: &Units,
+        snapshots: &[SnapshotResult],
+        transmitted: &Transmitted,
+    ) -> Vec<(&'static str, String)> {
+        let window = self.c.geometry.is_window();
+        let fluid = if window {
+            "the window starts at the contact, with the fluid's shock put in exact".to_string()
+        } else {
+            "no snapshot or record before the contact shows the fluid's plateau".to_string()
+        };
+        let speed = format!(
+            "the front sweeps {:.1} D of suspension before a reflected wave may reach it \
+             (a speed needs {MIN_SWEPT} D)",
+            self.swept(&transmitted.fitted) / self.d
+        );
+        let (behind, ahead) = match transmitted.reference {
+            None => {
+                let never = "the front never gets into the suspension".to_string();
+                (never.clone(), never)
+            }
+            Some(k) => {
+                let s = &snapshots[k];
+                let at = format!("at the reference snapshot ({})", units.time(s.t));
+                let back = if self.rear_disturbance(s.t).is_finite() {
+                    "where the window's cuts' waves can be"
+                } else {
+                    "the contact"
+                };
+                (
+                    format!("{at} the zone reaches back to {back}: no plateau behind it"),
+                    format!("{at} no suspension lies ahead of the front"),
+                )
+            }
+        };
+        let jump = "needs the shock speed and both plateaus".to_string();
+        [
+            ("fluid_shock_speed", fluid.clone()),
+            ("fluid_pressure", fluid.clone()),
+            ("fluid_density", fluid),
+            ("mixture_shock_speed", speed.clone()),
+            ("mixture_shock_speed_same_material", speed),
+            ("mixture_pressure_from_jump", jump),
+            ("metal_fraction_ahead", ahead),
+            ("mixture_pressure", behind.clone()),
+            ("mixture_velocity", behind.clone()),
+            ("mixture_density", behind.clone()),
+            ("mixture_density_from_spacing", behind.clone()),
+            ("suspension_fluid_pressure", behind.clone()),
+            ("suspension_metal_pressure", behind.clone()),
+            ("metal_fraction_behind", behind.clone()),
+            ("metal_fraction_behind_same_material", behind),
+        ]
+        .into_iter()
+        .collect()
     }
 
     /// Whether a wave reflected from a wall may have reached anything within `behind`
@@ -472,7 +550,11 @@ impl<'a> Scene<'a> {
                 .map(|&k| (snapshots[k].t, snapshots[k].front))
                 .collect()
         };
-        let speed = speed(&fitted, contact_origin);
+        let speed = if self.swept(&fitted) >= MIN_SWEPT * self.d {
+            speed(&fitted, contact_origin)
+        } else {
+            f64::NAN
+        };
         let (behind, ahead) = reference.map_or((None, None), |k| {
             let s = &snapshots[k];
             let zone = s.zone() * self.d;
@@ -712,6 +794,11 @@ impl<'a> Scene<'a> {
         })
     }
 }
+
+/// The suspension, in D, the front must sweep between the first and the last front a
+/// speed is fitted to: over less, the wave is still forming (the water between the
+/// first spheres carries it ahead) and a fit reads a speed twice the equilibrium one.
+const MIN_SWEPT: f64 = 3.0;
 
 /// The metal share of the initial volume (mass over initial density) of the particles
 /// that lie between `lo` and `hi` in `state` (the same particle axis as `initial`; a

@@ -146,5 +146,6 @@ pub fn findings<const D: usize>(
         units,
         trajectory: vec![],
         extra: vec![],
+        unmeasured: vec![],
     })
 }
