@@ -9,7 +9,10 @@ use crate::stages::inclusions::{Membership, shape};
 use nalgebra::DMatrix;
 
 /// Mean aspect ratio of the inclusions wholly behind and wholly ahead of `front` in
-/// `state` (NaN where there are none), against their shapes `initial` at t = 0.
+/// `state` (NaN where there are none), against their shapes `initial` at t = 0 (None
+/// for an inclusion that has no shape to compare with). In a window, an inclusion
+/// some of whose particles are not in it at that moment (they have left, or not yet
+/// entered) has no shape there and does not count.
 pub(super) fn mean_shapes<const D: usize>(
     membership: &Membership,
     initial: &[Option<DMatrix<f64>>],
@@ -19,6 +22,12 @@ pub(super) fn mean_shapes<const D: usize>(
 ) -> (f64, f64) {
     let (mut behind, mut ahead) = ((0.0, 0usize), (0.0, 0usize));
     for (i, s0) in initial.iter().enumerate() {
+        if membership.members[i]
+            .iter()
+            .any(|&j| !state.particles.is_present(j))
+        {
+            continue;
+        }
         let (Some(s0), Some((centroid, cov))) = (s0, membership.moments(state, i)) else {
             continue;
         };
@@ -59,4 +68,40 @@ pub(super) fn integrity_around<const D: usize>(
         side(&|x| x < front - 0.5 * d)?,
         side(&|x| x > front + 0.5 * d)?,
     ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::mean_shapes;
+    use crate::sph::Vector;
+    use crate::sph::particles::{Particles, State};
+    use crate::stages::inclusions::Membership;
+
+    #[test]
+    fn an_inclusion_with_particles_out_of_the_window_has_no_shape() {
+        // 1D: two inclusions of two particles each, both behind the front at x = 10;
+        // the first stretched to twice its initial spread, the second with one
+        // particle not in the window (NaN), which must not count.
+        let at = |x: f64| Vector::<1>::new(x);
+        let initial = State::new(Particles {
+            x: vec![at(0.0), at(1.0), at(3.0), at(4.0)],
+            v: vec![at(0.0); 4],
+            m: vec![1.0; 4],
+            rho: vec![1.0; 4],
+            e_tot: vec![0.0; 4],
+            material: vec![1; 4],
+        });
+        let membership = Membership {
+            members: vec![vec![0, 1], vec![2, 3]],
+            period: 1.0,
+        };
+        let shapes0: Vec<_> = (0..2)
+            .map(|k| membership.moments(&initial, k).map(|m| m.1))
+            .collect();
+        let mut now = initial.clone();
+        now.particles.x = vec![at(0.0), at(2.0), at(3.0), at(f64::NAN)];
+        let (behind, ahead) = mean_shapes(&membership, &shapes0, &now, 10.0, 1.0);
+        assert_eq!(behind, 2.0);
+        assert!(ahead.is_nan());
+    }
 }

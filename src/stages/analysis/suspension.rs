@@ -359,8 +359,25 @@ impl<'a> Scene<'a> {
         let owner = integrity::owners(&membership.members, initial.particles.x.len());
         let spacing = d / c.geometry.particles_per_diameter as f64;
         let domain = scene::domain::<D>(c, -self.v0);
+        // The shape each inclusion started with; none for one the initial particles do
+        // not hold whole (a window's last layers to enter cut through a sphere).
+        let (x_lo, x_hi) = initial
+            .particles
+            .x
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x[0]), hi.max(x[0]))
+            });
+        let whole = |k: usize| {
+            let c = particles.centres[k][0];
+            c - 0.5 * d >= x_lo - 0.5 * spacing && c + 0.5 * d <= x_hi + 0.5 * spacing
+        };
         let shapes0: Vec<_> = (0..particles.centres.len())
-            .map(|k| membership.moments(initial, k).map(|m| m.1))
+            .map(|k| {
+                whole(k)
+                    .then(|| membership.moments(initial, k).map(|m| m.1))
+                    .flatten()
+            })
             .collect();
         let mut snapshots = Vec::new();
         for (k, &t) in set.times.iter().enumerate() {
