@@ -33,13 +33,17 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 /// [`Lease::DEFAULT_SECONDS`]).
 pub const LEASE_VARIABLE: &str = "MESOSHOCK_LOCK_LEASE";
 
+/// The longest a waiter stays silent between two reports.
+const REPORT_AT_MOST: Duration = Duration::from_secs(60);
+
 /// How long a lock may go unrenewed before a waiter on any host takes it over, and how
 /// often a waiter says whom it waits for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Lease {
     /// A lock unchanged this long is the lock of a holder that is gone.
     pub duration: Duration,
-    /// How often a waiter reports.
+    /// How soon a waiter reports again after its first report (the interval then
+    /// doubles, up to a minute).
     pub report_every: Duration,
 }
 
@@ -348,8 +352,10 @@ fn stale_reason(
 
 /// Take the lock at `path`, waiting while a live holder has it. A lock whose holder is
 /// gone (on this host: its flock is free; on any host: unrenewed for a whole lease) is
-/// taken over. `waiting` hears whom we wait for when the wait starts and every
-/// `lease.report_every` after; `taking_over` hears why a stale lock was taken over.
+/// taken over. `waiting` hears whom we wait for when the wait starts, `lease.report_every`
+/// later, and then at intervals that double up to a minute (a wait of hours on a long
+/// stage says so a few dozen times, not thousands); `taking_over` hears why a stale
+/// lock was taken over.
 pub fn acquire(
     path: &Path,
     lease: Lease,
@@ -364,6 +370,7 @@ pub fn acquire(
     };
     let mut last: Option<(Seen, Instant)> = None;
     let mut next_report = Instant::now();
+    let mut report_every = lease.report_every;
     loop {
         let mut me = me.clone();
         me.since = epoch_seconds(SystemTime::now());
@@ -406,7 +413,8 @@ pub fn acquire(
                 silent_for: silent.as_secs_f64(),
                 lease: lease.duration.as_secs_f64(),
             });
-            next_report = Instant::now() + lease.report_every;
+            next_report = Instant::now() + report_every;
+            report_every = (report_every * 2).min(REPORT_AT_MOST.max(lease.report_every));
         }
         std::thread::sleep(Duration::from_millis(50));
     }
@@ -557,8 +565,9 @@ mod tests {
         let first = &reports[0];
         assert_eq!(first.holder.as_ref().unwrap().pid, std::process::id());
         assert!(first.held_for.is_some());
-        // Reported every 100 ms of the 2.5 s wait, never as silent past the lease.
-        assert!(reports.len() >= 10, "{reports:?}");
+        // Reported at once and 0.1, 0.3, 0.7 and 1.5 s later (the interval doubles) in
+        // the 2.5 s wait, never as silent past the lease.
+        assert!((4..=6).contains(&reports.len()), "{reports:?}");
         assert!(reports.iter().all(|w| w.silent_for < 0.9), "{reports:?}");
         assert!(first.to_string().contains("holding it for"), "{first}");
     }
