@@ -209,7 +209,7 @@ fn trim_zeros(s: &str) -> &str {
 }
 
 /// Smallest and largest finite value; `None` when there is none.
-fn finite_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+pub fn finite_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
     values
         .into_iter()
         .filter(|v| v.is_finite())

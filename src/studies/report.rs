@@ -10,7 +10,9 @@
 use super::convergence::Line;
 use super::sweep::Summary;
 use crate::config::PipelineConfig;
-use crate::figures::{LineOptions, Map, Panel, Series, line_panels, line_panels_with, maps};
+use crate::figures::{
+    LineOptions, Map, Panel, Series, finite_range, line_panels, line_panels_with, maps,
+};
 use crate::io::netcdf_file::{read_column, read_number};
 use crate::io::particle_states::read_snapshot;
 use crate::io::profiles::{ProfileSet, read_profiles, read_series};
@@ -170,17 +172,8 @@ fn phase_velocities(
         set.field("velocity_x_metal", k),
     );
     let slip: Vec<f64> = uf.iter().zip(um).map(|(a, b)| (a - b).abs() / v0).collect();
-    let measured = x
-        .iter()
-        .zip(&slip)
-        .filter(|(_, s)| s.is_finite())
-        .map(|(&x, _)| x);
-    let (lo, hi) = measured
-        .clone()
-        .fold(None, |r: Option<(f64, f64)>, x| {
-            Some(r.map_or((x, x), |(lo, hi)| (lo.min(x), hi.max(x))))
-        })
-        .unwrap_or((x[0], x[x.len() - 1]));
+    let measured = x.iter().zip(&slip).filter(|(_, s)| s.is_finite());
+    let (lo, hi) = finite_range(measured.map(|(&x, _)| x)).unwrap_or((x[0], x[x.len() - 1]));
     let mut slip_series = vec![series("|u_f - u_M| / v0", &x, &slip, 1.0)];
     for thr in &c.analysis.thresholds {
         slip_series.push(Series {
@@ -516,10 +509,7 @@ fn grouped_lines(summary: &Summary, groups: &[LineGroup], threshold: &str) -> Ve
                 } else {
                     g.label.clone()
                 },
-                x: g.rows
-                    .iter()
-                    .map(|&k| summary.rows[k].values[0].parse().unwrap_or(f64::NAN))
-                    .collect(),
+                x: g.x(summary),
                 y: g.rows.iter().map(|&k| value(k).0).collect(),
                 lower_bounds: g.rows.iter().map(|&k| value(k).1).collect(),
             }
@@ -532,6 +522,16 @@ fn grouped_lines(summary: &Summary, groups: &[LineGroup], threshold: &str) -> Ve
 struct LineGroup {
     label: String,
     rows: Vec<usize>,
+}
+
+impl LineGroup {
+    /// Its runs' values of the first swept parameter (NaN where a run has none).
+    fn x(&self, summary: &Summary) -> Vec<f64> {
+        self.rows
+            .iter()
+            .map(|&k| summary.rows[k].values[0].parse().unwrap_or(f64::NAN))
+            .collect()
+    }
 }
 
 /// The study's line groups, in the order their first run appears; a label names the
@@ -616,10 +616,7 @@ fn length_lines(
             .map(|&k| suffix.is_empty() && bound[k] == 1.0)
             .collect();
         let bounded = lower_bounds.contains(&true);
-        let x: Vec<f64> = rows
-            .iter()
-            .map(|&k| summary.rows[k].values[0].parse().unwrap_or(f64::NAN))
-            .collect();
+        let x = group.x(summary);
         // A case that does not sweep this parameter has nothing to draw here.
         if !x.iter().any(|v| v.is_finite()) {
             continue;

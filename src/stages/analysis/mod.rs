@@ -152,3 +152,27 @@ impl Stage for AnalysisStage {
         in_dimension!(self.config.geometry.dims, self, ctx)
     }
 }
+
+/// States the analysis' unit tests build by hand.
+#[cfg(test)]
+pub(crate) mod test_states {
+    use crate::sph::Vector;
+    use crate::sph::particles::{Particles, State};
+
+    /// A 1D state at rest: particle i at `x[i]` of mass `m[i]`, density `m[i]` (unit
+    /// volume) and `material[i]`.
+    pub fn at_rest(x: &[f64], m: &[f64], material: &[u8]) -> State<1> {
+        let mut p = Particles::default();
+        for ((&x, &m), &material) in x.iter().zip(m).zip(material) {
+            p.push(
+                Vector::<1>::new(x),
+                Vector::<1>::zeros(),
+                m,
+                m,
+                0.0,
+                material,
+            );
+        }
+        State::new(p)
+    }
+}

@@ -233,20 +233,16 @@ pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
         } else {
             ""
         };
-        if c.exact.is_finite() {
-            note!(
-                "  {:<56} {:>12.4} {exact} {:>+8.2}%{mark}",
-                c.label,
-                c.simulated * c.scale,
-                100.0 * c.relative_difference()
-            );
+        let diff = if c.exact.is_finite() {
+            format!(" {:>+8.2}%", 100.0 * c.relative_difference())
         } else {
-            note!(
-                "  {:<56} {:>12.4} {exact}{mark}",
-                c.label,
-                c.simulated * c.scale
-            );
-        }
+            String::new()
+        };
+        note!(
+            "  {:<56} {:>12.4} {exact}{diff}{mark}",
+            c.label,
+            c.simulated * c.scale
+        );
     }
     if let (Some(e), Some(k)) = (&f.errors, f.reference) {
         note!(

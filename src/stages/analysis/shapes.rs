@@ -74,7 +74,7 @@ pub(super) fn integrity_around<const D: usize>(
 mod tests {
     use super::mean_shapes;
     use crate::sph::Vector;
-    use crate::sph::particles::{Particles, State};
+    use crate::stages::analysis::test_states::at_rest;
     use crate::stages::inclusions::Membership;
 
     #[test]
@@ -83,14 +83,7 @@ mod tests {
         // the first stretched to twice its initial spread, the second with one
         // particle not in the window (NaN), which must not count.
         let at = |x: f64| Vector::<1>::new(x);
-        let initial = State::new(Particles {
-            x: vec![at(0.0), at(1.0), at(3.0), at(4.0)],
-            v: vec![at(0.0); 4],
-            m: vec![1.0; 4],
-            rho: vec![1.0; 4],
-            e_tot: vec![0.0; 4],
-            material: vec![1; 4],
-        });
+        let initial = at_rest(&[0.0, 1.0, 3.0, 4.0], &[1.0; 4], &[1; 4]);
         let membership = Membership {
             members: vec![vec![0, 1], vec![2, 3]],
             period: 1.0,

@@ -55,53 +55,42 @@ where
     let trajectory = scene.trajectory();
     let fluid = scene.fluid(&snapshots, &trajectory);
     let transmitted = scene.transmitted(&snapshots, &trajectory);
-    // A slab's reference snapshot serves both of its checks against exact results (the
-    // layers' density, the L1 errors): read once.
-    let slab_reference = match transmitted.reference {
-        Some(k) if scene.slab => Some((k, (particles.snapshot)(k)?)),
-        _ => None,
+    // The reference snapshot serves a slab's checks against exact results (the layers'
+    // density, the L1 errors) and a suspension's material behind the zone: read once.
+    let reference = match transmitted.reference {
+        Some(k) => Some((k, (particles.snapshot)(k)?)),
+        None => None,
     };
-    let slab_reference = slab_reference.as_ref().map(|(k, state)| (*k, state));
+    let reference = reference.as_ref().map(|(k, state)| (*k, state));
     let density_from_spacing =
-        scene.density_from_spacing(&transmitted, particles.initial, slab_reference);
-    // No compaction, for the material the plateau behind the zone holds: its own metal
-    // fraction before the shock (a window's or a narrow box's realised phi varies along
-    // x by several per cent, so the box's mean is not that material's).
-    let uncompacted = match transmitted.behind {
-        Some((k, lo, hi)) if !scene.slab => {
-            let state = (particles.snapshot)(k)?;
-            let phi_there = initial_metal_fraction(particles.initial, &state, lo, hi);
-            if phi_there.is_finite() {
-                Waves::of(c, phi_there)?.metal_fraction_behind
-            } else {
-                f64::NAN
-            }
-        }
+        scene.density_from_spacing(&transmitted, particles.initial, reference);
+    // The exact values for the material itself (a window's or a narrow box's realised
+    // phi varies along x by several per cent, so the box's mean is not that
+    // material's), each from the equilibrium waves at that material's metal fraction
+    // before the shock: no compaction of what the plateau behind the zone holds, and
+    // the shock speed of the suspension the front swept while its speed was fitted.
+    let at_phi = |phi: f64, what: fn(&Waves) -> f64| -> Result<f64, String> {
+        Ok(if phi.is_finite() && !scene.slab {
+            what(&Waves::of(c, phi)?)
+        } else {
+            f64::NAN
+        })
+    };
+    let uncompacted = match (transmitted.behind, reference) {
+        (Some((_, lo, hi)), Some((_, state))) => at_phi(
+            initial_metal_fraction(particles.initial, state, lo, hi),
+            |w| w.metal_fraction_behind,
+        )?,
         _ => f64::NAN,
     };
-    // The equilibrium shock speed of the suspension the front crossed while its speed
-    // was fitted: at the box's mean phi, a narrow cross-section's denser or sparser
-    // stretch would read as a slower or faster wave.
-    let crossed_speed = match (transmitted.fitted.first(), transmitted.fitted.last()) {
-        (Some(&(t1, x1)), Some(&(t2, x2))) if !scene.slab && t2 > t1 => {
-            // Unshocked material at x at time t started at x + v0 t.
-            let v0 = c.impact.v0;
-            let phi_crossed = initial_metal_fraction(
-                particles.initial,
-                particles.initial,
-                x1 + v0 * t1,
-                x2 + v0 * t2,
-            );
-            if phi_crossed.is_finite() {
-                Waves::of(c, phi_crossed)?.mixture_shock_speed
-            } else {
-                f64::NAN
-            }
-        }
+    let crossed_speed = match scene.swept_span(&transmitted.fitted) {
+        Some((from, to)) if to > from => at_phi(
+            initial_metal_fraction(particles.initial, particles.initial, from, to),
+            |w| w.mixture_shock_speed,
+        )?,
         _ => f64::NAN,
     };
     let units = Units::of(c)?;
-    let unmeasured = scene.unmeasured(&units, &snapshots, &transmitted);
     let comparisons = scene.comparisons(
         &units,
         &fluid,
@@ -110,13 +99,13 @@ where
         [uncompacted, crossed_speed],
     );
     // Reasons only for what has no value.
-    let mut unmeasured = unmeasured;
+    let mut unmeasured = scene.unmeasured(&units, &snapshots, &transmitted);
     unmeasured.retain(|(name, _)| {
         comparisons
             .iter()
             .any(|c| c.name == *name && !c.simulated.is_finite())
     });
-    let errors = scene.slab_errors(&snapshots, slab_reference)?;
+    let errors = scene.slab_errors(&snapshots, reference)?;
     let waves = &scene.waves;
     let front_exact = snapshots
         .iter()
@@ -268,13 +257,17 @@ impl<'a> Scene<'a> {
         self.rear_disturbance(s.t) + self.margin < s.front - s.zone() * self.d - self.margin
     }
 
-    /// The unshocked suspension, m, the front sweeps between the first and the last of
-    /// `fronts` ((t, x) each; the suspension ahead moves at -v0).
+    /// Where the unshocked suspension the front sweeps between the first and the last
+    /// of `fronts` ((t, x) each) started, m: unshocked material at x at time t moves at
+    /// -v0, so it started at x + v0 t.
+    fn swept_span(&self, fronts: &[(f64, f64)]) -> Option<(f64, f64)> {
+        let start = |&(t, x): &(f64, f64)| x + self.v0 * t;
+        Some((start(fronts.first()?), start(fronts.last()?)))
+    }
+
+    /// The length of [`Self::swept_span`], m (0 with no fronts).
     fn swept(&self, fronts: &[(f64, f64)]) -> f64 {
-        match (fronts.first(), fronts.last()) {
-            (Some(&(t1, x1)), Some(&(t2, x2))) => (x2 + self.v0 * t2) - (x1 + self.v0 * t1),
-            _ => 0.0,
-        }
+        self.swept_span(fronts).map_or(0.0, |(from, to)| to - from)
     }
 
     /// Why each comparison that has no simulated value has none, by name.
@@ -605,8 +598,8 @@ impl<'a> Scene<'a> {
     /// fraction of the spacing as the water flows round the spheres, so its position,
     /// and the span of a plateau a few D long, is uncertain by ten per cent. NaN where
     /// it does not apply.
-    /// `initial` is the initial lattice, `reference` the slab's reference snapshot
-    /// (its index and state), whose plateau behind the shock `transmitted` gives.
+    /// `initial` is the initial lattice, `reference` the reference snapshot (its index
+    /// and state), whose plateau behind the shock `transmitted` gives.
     fn density_from_spacing<const D: usize>(
         &self,
         transmitted: &Transmitted,
@@ -615,7 +608,7 @@ impl<'a> Scene<'a> {
     ) -> f64 {
         let c = self.c;
         match (transmitted.behind, reference) {
-            (Some((_, lo, hi)), Some((_, state))) if !c.geometry.is_window() => {
+            (Some((_, lo, hi)), Some((_, state))) if self.slab && !c.geometry.is_window() => {
                 let (spacing, _, ny) = lattice_shape(&c.geometry);
                 let area = (ny as f64 * spacing).powi(D as i32 - 1);
                 let along_x = |s: &State<D>| s.particles.x.iter().map(|p| p[0]).collect();
@@ -673,14 +666,23 @@ impl<'a> Scene<'a> {
         } else {
             "the zone"
         };
-        comparisons.extend([
-            Comparison {
-                name: "mixture_shock_speed",
-                label: format!("shock speed in {medium}, wall frame (m/s)"),
+        comparisons.push(Comparison {
+            name: "mixture_shock_speed",
+            label: format!("shock speed in {medium}, wall frame (m/s)"),
+            scale: 1.0,
+            simulated: transmitted.speed,
+            exact: waves.mixture_shock_speed,
+        });
+        if !slab {
+            comparisons.push(Comparison {
+                name: "mixture_shock_speed_same_material",
+                label: "  against the Hugoniot of the suspension it crossed".into(),
                 scale: 1.0,
                 simulated: transmitted.speed,
-                exact: waves.mixture_shock_speed,
-            },
+                exact: crossed_speed,
+            });
+        }
+        comparisons.extend([
             Comparison {
                 name: "mixture_pressure",
                 label: format!("pressure behind {what_behind} in {medium} ({p_unit})"),
@@ -729,20 +731,6 @@ impl<'a> Scene<'a> {
             return comparisons;
         }
         let g = &self.c.geometry;
-        let after_speed = comparisons
-            .iter()
-            .position(|c| c.name == "mixture_shock_speed")
-            .map_or(comparisons.len(), |k| k + 1);
-        comparisons.insert(
-            after_speed,
-            Comparison {
-                name: "mixture_shock_speed_same_material",
-                label: "  against the Hugoniot of the suspension it crossed".into(),
-                scale: 1.0,
-                simulated: transmitted.speed,
-                exact: crossed_speed,
-            },
-        );
         comparisons.extend([
             // Each phase's own volume-weighted pressure behind the zone: at equilibrium
             // both are the mixture's, and apart they say how far from it the phases
@@ -791,15 +779,15 @@ impl<'a> Scene<'a> {
 
     /// A slab has an exact whole-box solution ([`SlabExact`]) when the wave reflected
     /// into the fluid is a shock, until a wave meets a wall or comes back to the
-    /// contact: the reference snapshot's L1 errors against it (`reference`: the slab's
-    /// reference snapshot, index and state), if it is that early.
+    /// contact: the reference snapshot's L1 errors against it (`reference`: its index
+    /// and state), if it is that early; none in a suspension.
     fn slab_errors<const D: usize>(
         &self,
         snapshots: &[SnapshotResult],
         reference: Option<(usize, &State<D>)>,
     ) -> Result<Option<ProfileErrors>, String> {
         let c = self.c;
-        let Some((k, state)) = reference else {
+        let Some((k, state)) = reference.filter(|_| self.slab) else {
             return Ok(None);
         };
         Ok(match SlabExact::of(c, &self.waves)? {
@@ -855,21 +843,18 @@ fn rear_disturbance(outflows: &[(f64, f64)], signal_speed: f64, t: f64) -> f64 {
 mod tests {
     use super::{initial_metal_fraction, rear_disturbance};
     use crate::sph::Vector;
-    use crate::sph::particles::{Particles, State};
+    use crate::stages::analysis::test_states::at_rest;
 
     #[test]
     fn the_initial_metal_fraction_is_of_the_particles_there_now() {
         // Four particles of equal volume 1 (m = rho), two of them metal; the second
         // metal one has moved out of [0, 1], and the fourth is absent (NaN).
         let at = |x: f64| Vector::<1>::new(x);
-        let initial = State::new(Particles {
-            x: vec![at(0.1), at(0.2), at(0.3), at(0.4)],
-            v: vec![at(0.0); 4],
-            m: vec![1000.0, 19300.0, 19300.0, 1000.0],
-            rho: vec![1000.0, 19300.0, 19300.0, 1000.0],
-            e_tot: vec![0.0; 4],
-            material: vec![0, 1, 1, 0],
-        });
+        let initial = at_rest(
+            &[0.1, 0.2, 0.3, 0.4],
+            &[1000.0, 19300.0, 19300.0, 1000.0],
+            &[0, 1, 1, 0],
+        );
         let mut now = initial.clone();
         now.particles.x = vec![at(0.5), at(0.6), at(1.5), at(f64::NAN)];
         assert_eq!(initial_metal_fraction(&initial, &now, 0.0, 1.0), 0.5);
