@@ -1,8 +1,8 @@
 # The paper's scene at its late time (Fig. 5, 48 ns after the shock enters the
 # suspension), in a window that follows the transmitted shock (geometry.window,
 # docs/window.md). The same scene as paper-window.yaml, which stops after Fig. 4
-# (19.3 ns); this one goes on through the window's first cuts, so its later snapshots
-# carry the cut's disturbance described in docs/window.md.
+# (19.3 ns); this one goes on to Fig. 5, cutting into a buffer behind the zone all the
+# way (the buffer's disturbance, about 1 % of the jump, is measured in docs/window.md).
 # `mesoshock run experiments/paper-window-late.yaml --dry-run` prints the cost beside
 # the full box's.
 geometry:
@@ -19,7 +19,7 @@ geometry:
   window:
     fluid: 4.0e-6
     ahead: 2.0e-6
-    behind: 40.0e-6
+    behind: 16.0e-6
 relax:
   p0: 0.0
 impact:

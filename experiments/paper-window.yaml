@@ -9,10 +9,9 @@
 # suspension 48.7 ns after the impact, as in the paper's 64.3 ns for its EOS), and
 # 200 um of suspension. Only the window holds particles: 4 um of the water, already in
 # its wall-shock state, 2 um of unshocked suspension ahead of the front, and up to
-# 40 um of material behind it (four times the paper's 10 D relaxation zone: the piston
-# first cuts about 17 ns after the contact, and a cut through the disordered 3D
-# material behind the zone disturbs it, docs/window.md); the rest of the box never
-# needs to exist.
+# 16 um of material behind it (over twice the 0.02 v0 zone measured at 8 per D; what
+# lies farther back is cut into a buffer that lets waves out, docs/window.md); the
+# rest of the box never needs to exist.
 #
 # The solver settings are those of experiments/paper.yaml (h = 1.3 d, the centred
 # energy split); experiments/window-resolution.yaml runs this file at 5, 8 and 10 per
@@ -33,7 +32,7 @@ geometry:
   window:
     fluid: 4.0e-6
     ahead: 2.0e-6
-    behind: 40.0e-6
+    behind: 16.0e-6
 relax:
   p0: 0.0
 impact:

@@ -6,7 +6,7 @@
 //! machine before starting it, not after. The constants are measurements on the 2-core
 //! development machine (2026-12); each says where it comes from.
 
-use crate::config::{OrderName, PipelineConfig, resolve};
+use crate::config::{OrderName, Outflow, PipelineConfig, resolve};
 use crate::io::schema::PROFILE_VARS;
 use crate::physics::hugoniot::shock_from_reference;
 use crate::physics::mixture::{contact_time, transmitted_shock_at_reference};
@@ -111,12 +111,17 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
     let per_layer = ny.powi(i32::from(g.dims) - 1);
     // A window starts at the contact; it holds at most the material within `behind`
     // (and a diameter more, the slack before a cut) of the front, compressed, and
-    // `ahead` of it, or its start; every layer of the suspension may have entered it
-    // by the end (the output's particle axis).
+    // `ahead` of it, or its start, and behind a cut a buffer two kernel supports (4 h)
+    // deep; every layer of the suspension may have entered it by the end (the output's
+    // particle axis).
     let (steps, held, mean_held, everyone) = match &g.window {
         None => (full_steps, particles, particles, particles),
         Some(w) => {
-            let peak = ((w.behind + g.diameter) * WINDOW_COMPRESSION + w.ahead) / spacing;
+            let buffer = match w.outflow {
+                Outflow::Buffer => 4.0 * i.smoothing * spacing,
+                Outflow::Mirror => 0.0,
+            };
+            let peak = ((w.behind + g.diameter + buffer) * WINDOW_COMPRESSION + w.ahead) / spacing;
             let start = ((w.fluid / spacing).round() + (w.ahead / spacing).ceil()).max(1.0);
             let peak = peak.max(start).min(nx);
             // The front sweeps the suspension at its shock speed relative to it (the

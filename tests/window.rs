@@ -24,6 +24,7 @@ mod common;
 use common::process::{mesoshock, printed_output};
 use mesoshock::io::netcdf_file::{read_column, read_number};
 use mesoshock::io::profiles::{ProfileSet, read_profiles};
+use mesoshock::stages::window::WINDOW_COLS;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -161,23 +162,23 @@ fn agrees_with_the_full_box(phi: f64, behind: f64, speed_tolerance: f64) {
     assert!(d.abs() < speed_tolerance, "shock speeds {sw} and {sf}");
 }
 
-/// The slab's transmitted shock to 0.5 % (measured +0.056 %).
+/// The slab's transmitted shock to 0.5 % (measured +0.054 %).
 #[test]
 fn window_and_full_box_agree_water_onto_a_gold_slab() {
     agrees_with_the_full_box(1.0, 6e-6, 0.005);
 }
 
-/// The layers' transmitted shock: measured -0.005 %, a hundred times below 0.5 %, so
+/// The layers' transmitted shock: measured +0.010 %, fifty times below 0.5 %, so
 /// max(3 x measured, 0.05 %) = 0.05 % (the runs are deterministic).
 #[test]
 fn window_and_full_box_agree_water_onto_gold_layers() {
     agrees_with_the_full_box(0.3, 10e-6, 5e-4);
 }
 
-/// A slab scene whose window keeps `fluid` metres of water and everything behind the
-/// front (nothing leaves), `dims` 1 (10 per D) or 3 (5 per D, a 1.2 D column, h =
-/// 1.3 d), snapshots up to `until` after the contact.
-fn reflection_scene(dims: u8, fluid: f64, until: f64) -> String {
+/// A slab scene whose window keeps `fluid` metres of water and `behind` metres behind
+/// the front, `dims` 1 (10 per D) or 3 (5 per D, a 1.2 D column, h = 1.3 d),
+/// snapshots up to `until` after the contact.
+fn reflection_scene(dims: u8, (fluid, behind): (f64, f64), until: f64) -> String {
     let (n, cross, smoothing) = if dims == 1 {
         (10, 1.0e-6, "")
     } else {
@@ -203,20 +204,38 @@ fn reflection_scene(dims: u8, fluid: f64, until: f64) -> String {
   snapshots_from_contact: true
   snapshots: [{}]
 ",
-        window(fluid, 1e-6, 40e-6),
+        window(fluid, 1e-6, behind),
         9.74026e-9 + until,
         times.join(", ")
     )
 }
 
 /// The shock reflected from the contact (31.34 GPa behind it, 12.32 GPa ahead) leaves
-/// through the piston of the short window a quarter of a nanosecond after the contact;
-/// the long window's piston is beyond its reach in the time compared. Every bin behind
-/// the reshock differs by less than 1 % of its jump.
-fn piston_lets_the_reshock_out(dims: u8, long: f64, until: f64) {
+/// through the low end of the `short` window (its water and what it keeps behind the
+/// front); the long window's piston is beyond its reach in the time compared, and
+/// nothing leaves it. Every bin behind the reshock differs by less than 1 % of its
+/// jump, and the low end moves at the exact contact velocity at the end.
+fn lets_the_reshock_out(dims: u8, (fluid, behind): (f64, f64), long: f64, until: f64) {
     let jump = 31.3356e9 - 12.32e9;
-    let short = run(&reflection_scene(dims, 4e-6, until), 2);
-    let long = run(&reflection_scene(dims, long, until), 2);
+    let short = run(&reflection_scene(dims, (fluid, behind), until), 2);
+    let long = run(&reflection_scene(dims, (long, 40e-6), until), 2);
+    if behind < 40e-6 {
+        // The reshock needs about a nanosecond to reach the cut, 3 um behind the front.
+        let rows = read_column(&short.impact, "window").unwrap();
+        let since = rows
+            .chunks(WINDOW_COLS)
+            .find(|r| r[18].is_finite())
+            .map(|r| r[0] - 9.74026e-9)
+            .expect("the short window cuts into a buffer");
+        println!(
+            "{dims}D: the buffer stands from {:.3} ns after the contact",
+            since * 1e9
+        );
+        assert!(
+            since < 0.25e-9,
+            "the buffer stands only {since:e} s after the contact"
+        );
+    }
     let (a, b) = (
         read_profiles(&short.average).unwrap(),
         read_profiles(&long.average).unwrap(),
@@ -243,7 +262,7 @@ fn piston_lets_the_reshock_out(dims: u8, long: f64, until: f64) {
         largest = largest.max(max);
     }
     let rows = read_column(&short.impact, "window").unwrap();
-    let last = &rows[rows.len() - 18..];
+    let last = &rows[rows.len() - WINDOW_COLS..];
     println!(
         "{dims}D: the short window's piston moves at {:.1} m/s at the end",
         last[2]
@@ -263,14 +282,36 @@ fn piston_lets_the_reshock_out(dims: u8, long: f64, until: f64) {
     );
 }
 
+/// The piston: 4 um of water, nothing cut; the reshock reaches it 0.3 ns after the
+/// contact.
 #[test]
 fn piston_lets_the_reshock_out_in_1d() {
-    piston_lets_the_reshock_out(1, 40e-6, 3e-9);
+    lets_the_reshock_out(1, (4e-6, 40e-6), 40e-6, 3e-9);
 }
 
 #[test]
 fn piston_lets_the_reshock_out_in_a_3d_column() {
-    piston_lets_the_reshock_out(3, 24e-6, 1.5e-9);
+    lets_the_reshock_out(3, (4e-6, 40e-6), 24e-6, 1.5e-9);
+}
+
+/// The buffer: 12 um of water, 3 um kept behind the front, so the first step cuts the
+/// water into a buffer and the reshock leaves through it, and through the buffers of
+/// the cuts that follow the front.
+#[test]
+fn buffer_lets_the_reshock_out_in_1d() {
+    lets_the_reshock_out(1, (12e-6, 3e-6), 40e-6, 3e-9);
+}
+
+/// Not yet: in the 3D column (5 per D, h = 1.3 d) the buffer sends back 3.4 % of this
+/// strong reshock (12 to 31 GPa), against the piston's 0.58 %: the reshocked water next
+/// to it stands 4 % of the jump above the long window's and moves 12 m/s slower. The
+/// piston stands until the first cut, so the reshock from the contact leaves through
+/// it in the paper's window; what reaches the buffer later is weak (see
+/// `a_buffer_cuts_the_suspension_with_little_sent_back`).
+#[test]
+#[ignore = "the buffer reflects 3.4 % of a strong planar reshock in 3D (docs/window.md)"]
+fn buffer_lets_the_reshock_out_in_a_3d_column() {
+    lets_the_reshock_out(3, (12e-6, 3e-6), 24e-6, 1.5e-9);
 }
 
 /// The totals after each step: those at the start, plus the walls' impulse and work,
@@ -278,8 +319,10 @@ fn piston_lets_the_reshock_out_in_a_3d_column() {
 fn books_balance(impact: &Path) {
     let history = read_column(impact, "history").unwrap();
     let rows = read_column(impact, "window").unwrap();
-    let (h, w): (Vec<&[f64]>, Vec<&[f64]>) =
-        (history.chunks(8).collect(), rows.chunks(18).collect());
+    let (h, w): (Vec<&[f64]>, Vec<&[f64]>) = (
+        history.chunks(8).collect(),
+        rows.chunks(WINDOW_COLS).collect(),
+    );
     assert_eq!(
         w.len(),
         h.len() + 1,
@@ -319,11 +362,13 @@ fn window_books_balance_to_round_off() {
     books_balance(&win.impact);
 }
 
-/// A small 3D window of gold spheres (a 1.5 D column at 4 per D, phi 0.3, the
-/// settings of experiments/paper.yaml) with frequent checkpoints; the piston cuts 10 D
-/// behind the front, past the relaxation zone, from about 5 ns after the contact on.
-fn small_3d_window() -> String {
-    "geometry:
+/// The paper's suspension in a 1.5 D column at 4 per D (phi 0.3, the settings of
+/// experiments/paper.yaml) to 6 ns after the contact, keeping `behind` metres behind
+/// the front with the given outflow, with `snapshots` after the contact and `extra`
+/// impact lines.
+fn suspension_window(behind: f64, outflow: &str, snapshots: &str, extra: &str) -> String {
+    format!(
+        "geometry:
   dims: 3
   diameter: 1.0e-6
   particles_per_diameter: 4
@@ -335,7 +380,8 @@ fn small_3d_window() -> String {
   window:
     fluid: 2.0e-6
     ahead: 1.0e-6
-    behind: 10.0e-6
+    behind: {behind:e}
+    outflow: {outflow}
 impact:
   v0: 2000.0
   t_end: 9.9e-9
@@ -344,10 +390,102 @@ impact:
   scheme:
     energy: centred
   snapshots_from_contact: true
-  snapshots: [1.0e-9, 3.0e-9, 6.0e-9]
-  checkpoint_interval: 0.2e-9
-"
-    .into()
+  snapshots: {snapshots}
+{extra}"
+    )
+}
+
+/// The section-averaged pressure and velocity of `cut` against `whole` (which cuts
+/// nothing) at every snapshot, L1 over the bins of the window proper that both hold
+/// and the shock has reached, as shares of the equilibrium pressure (23.7 GPa) and of
+/// the velocity jump (1120 m/s).
+fn cut_against_whole(cut: &Outputs, whole: &Outputs) -> Vec<(f64, f64)> {
+    let (a, b) = (
+        read_profiles(&cut.average).unwrap(),
+        read_profiles(&whole.average).unwrap(),
+    );
+    let rows = read_column(&cut.impact, "window").unwrap();
+    let rows: Vec<&[f64]> = rows.chunks(WINDOW_COLS).collect();
+    (0..a.times.len())
+        .map(|k| {
+            let edge = rows
+                .iter()
+                .take_while(|r| r[0] <= a.times[k])
+                .last()
+                .unwrap()[1];
+            let u = b.field("velocity_x_mixture", k);
+            let bins: Vec<usize> = common_bins(
+                a.field("pressure_mixture", k),
+                b.field("pressure_mixture", k),
+                0,
+            )
+            .into_iter()
+            .filter(|&i| a.x[i] > edge + 0.5e-6 && u[i] > -1900.0)
+            .collect();
+            let (p, _) = differences(&a, &b, "pressure_mixture", k, &bins, 23.7e9);
+            let (v, _) = differences(&a, &b, "velocity_x_mixture", k, &bins, 1120.0);
+            (p, v)
+        })
+        .collect()
+}
+
+/// Cuts through the disordered 3D suspension, 8 um behind the front (past the
+/// relaxation zone) from about 2 ns after the contact on, against the same window
+/// keeping everything: with the buffer the pressure over the window differs by
+/// 0.01, 0.45, 0.66 and 1.23 % of the equilibrium pressure 3, 4, 5 and 6 ns after the
+/// contact (L1), with mirror images at the cut by 6.2, 13.8, 22.6 and 28.5 % (a
+/// rarefaction that grows with every cut); the velocity by 0.01-0.62 % of its jump
+/// against 3.3-17.8 %. From 4 ns on: the buffer's under 1.5 %
+/// and under a tenth of the mirror's.
+#[test]
+fn a_buffer_cuts_the_suspension_with_little_sent_back() {
+    const SNAPSHOTS: &str = "[3.0e-9, 4.0e-9, 5.0e-9]";
+    let whole = run(&suspension_window(40e-6, "buffer", SNAPSHOTS, ""), 1);
+    let buffer = run(&suspension_window(8e-6, "buffer", SNAPSHOTS, ""), 1);
+    let mirror = run(&suspension_window(8e-6, "mirror", SNAPSHOTS, ""), 1);
+    let left = |o: &Outputs| {
+        let rows = read_column(&o.impact, "window").unwrap();
+        rows[rows.len() - WINDOW_COLS + 10]
+    };
+    assert!(
+        left(&buffer) > 0.0 && left(&mirror) > 0.0,
+        "both windows cut"
+    );
+    assert_eq!(left(&whole), 0.0, "the whole window cuts nothing");
+    let (b, m) = (
+        cut_against_whole(&buffer, &whole),
+        cut_against_whole(&mirror, &whole),
+    );
+    for (k, ((bp, bu), (mp, mu))) in b.iter().zip(&m).enumerate() {
+        println!(
+            "snapshot {k}: pressure {:.2} % with the buffer, {:.2} % with mirrors; velocity {:.2} % and {:.2} %",
+            100.0 * bp,
+            100.0 * mp,
+            100.0 * bu,
+            100.0 * mu
+        );
+    }
+    for ((bp, bu), (mp, mu)) in b.iter().zip(&m).skip(1) {
+        assert!(
+            *bp < 0.015 && *bu < 0.015,
+            "the buffer disturbs by {bp} (P), {bu} (u)"
+        );
+        assert!(bp < &(0.1 * mp), "buffer {bp} against mirrors {mp}");
+        assert!(bu < &(0.1 * mu), "buffer {bu} against mirrors {mu}");
+    }
+}
+
+/// A small 3D window of gold spheres (a 1.5 D column at 4 per D, phi 0.3, the
+/// settings of experiments/paper.yaml) with frequent checkpoints; it cuts into a
+/// buffer 10 D behind the front, past the relaxation zone, from about 3.2 ns after the
+/// contact (step 645 of 1135) on.
+fn small_3d_window() -> String {
+    suspension_window(
+        10e-6,
+        "buffer",
+        "[1.0e-9, 3.0e-9, 6.0e-9]",
+        "  checkpoint_interval: 0.2e-9\n",
+    )
 }
 
 /// Run with 2 threads, killed after a checkpoint, resumed with 1 thread: the bytes of
@@ -358,7 +496,7 @@ fn window_resumes_to_the_same_bytes_whatever_the_threads() {
     books_balance(&whole.impact);
     let bytes = |p: &Path| std::fs::read(p).unwrap();
 
-    // Killed once a checkpoint past the first few is on disk, then run again.
+    // Killed once a checkpoint past the buffer's first cuts is on disk, then run again.
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("pipeline.yaml"), small_3d_window()).unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_mesoshock"))
@@ -383,7 +521,8 @@ fn window_resumes_to_the_same_bytes_whatever_the_threads() {
                 })
         })
     };
-    while !checkpoint_after(300) {
+    // Past the first cut (step 645) and the second (step 736): the buffer resumes.
+    while !checkpoint_after(760) {
         assert!(
             std::time::Instant::now() < deadline,
             "no checkpoint within 300 s"

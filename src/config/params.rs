@@ -182,6 +182,25 @@ pub struct WindowParams {
     pub ahead: f64,
     /// Material kept behind the shock front, m; what lies farther behind leaves.
     pub behind: f64,
+    /// How the window's low end stands in for the material cut away behind it. Always
+    /// written into the key: the buffer changed what a window run that cuts computes.
+    #[serde(default)]
+    pub outflow: Outflow,
+}
+
+/// What stands behind a window once material has been cut away.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outflow {
+    /// The cut material itself, one kernel support deep, held on the outgoing
+    /// acoustic line: the kept particles see real neighbours where the removed ones
+    /// were.
+    #[default]
+    Buffer,
+    /// A mirror-ghost piston at the cut: exact for an ordered lattice (1D), but in a
+    /// disordered 3D layer the images do not stand where the removed material was,
+    /// and each cut sends a rarefaction into the window (docs/window.md).
+    Mirror,
 }
 
 impl GeometryParams {

@@ -234,7 +234,12 @@ impl<const D: usize> Observer<D> for Recorder<'_, D> {
             totals.energy,
             totals.momentum[0],
         ]);
-        if let Err(e) = self.series.observe(state) {
+        // A window's time series is of the window proper: a buffer behind it is outside.
+        let observed = match &self.window {
+            Some(w) if w.buffer_edge().is_some() => self.series.observe(&w.interior(state).0),
+            _ => self.series.observe(state),
+        };
+        if let Err(e) = observed {
             self.error = Some(e);
             return ControlFlow::Break(());
         }
@@ -485,9 +490,14 @@ impl ImpactStage {
             if let Some(e) = recorder.error.take() {
                 return Err(format!("checkpoint: {e}").into());
             }
-            let ids = recorder.window.as_ref().map(|w| identities(&w.ids));
+            // A window's snapshot holds the window proper: a buffer behind it is outside.
+            let inside = recorder.window.as_ref().map(|w| w.interior(&state));
+            let (shown, ids) = match &inside {
+                Some((s, ids)) => (s, Some(identities(ids))),
+                None => (&state, None),
+            };
             work::write_checked(&snap, |tmp| {
-                write_state_with(tmp, &state, &names, &[], ids.as_slice())
+                write_state_with(tmp, shown, &names, &[], ids.as_slice())
             })?;
         }
         recorder.progress.finish();

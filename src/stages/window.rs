@@ -17,7 +17,14 @@
 //! nothing would oppose a layer drifting towards it, and it ran away in the first
 //! nanosecond. The reflection is measured in tests/window.rs. When more than `behind`
 //! of material lies behind the front, the material farther back leaves and the piston
-//! moves up to the cut. Ahead, a wall moving with the undisturbed suspension (-v0)
+//! moves up to the cut. With the default outflow (a buffer), the piston stands only
+//! until the first cut: from then on the cut material itself, one kernel support deep
+//! behind the cut plane, is the window's low end. Its particles are neighbours like
+//! any other but are not stepped: each step they move on at their own velocity, their
+//! pressure shifted to that of the first kept layer and their velocity to what the
+//! medium beyond answers it with (the same answer the piston took), so a wave arriving
+//! from the window goes on into them, and the kept particles see real neighbours
+//! where the removed ones were, in a disordered 3D layer too. Ahead, a wall moving with the undisturbed suspension (-v0)
 //! closes the window; the lattice layers beyond it enter, at their full-box positions,
 //! whenever fewer than `ahead` metres lie ahead of the front. At P0 = 0 the undisturbed
 //! suspension exerts nothing on anything, so a layer's entry changes no rate.
@@ -30,7 +37,7 @@
 
 use super::geometry::{fill_layers, initial_layers, lattice_shape, place_inclusions};
 use super::inclusions::CentreIndex;
-use crate::config::{GeometryParams, WindowParams};
+use crate::config::{GeometryParams, Outflow, WindowParams};
 use crate::physics::hugoniot::shock_from_reference;
 use crate::physics::kernel::WendlandC2;
 use crate::physics::material::Material;
@@ -43,12 +50,18 @@ use crate::sph::particles::{Particles, State};
 /// (m/s), right wall position (m), particles held, next lattice layer to enter, next
 /// particle identity, then the mass, x momentum and total energy that have entered and
 /// that have left (cumulative; per unit cross-section area in 1D, length in 2D), then
-/// the medium beyond the piston (see [`Beyond`]).
-pub const WINDOW_COLS: usize = 18;
+/// the medium beyond the piston (see [`Beyond`]), the pressure the buffer behind the
+/// window was last held at, the speed its waves move at relative to the window's edge
+/// and the time it was last cut (NaN while the piston stands).
+pub const WINDOW_COLS: usize = 21;
 
 /// A particle counts as disturbed (behind the front) when its x velocity differs from
 /// the undisturbed -v0 by more than this share of v0.
 const DISTURBED: f64 = 1e-3;
+
+/// A cut into a buffer waits until the layer means of x velocity where it would cut
+/// lie within this share of v0 of each other (the analysis' finest slip threshold).
+const QUIET: f64 = 0.02;
 
 /// What has crossed the window's edges, cumulative.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -110,6 +123,13 @@ impl Beyond {
         }
     }
 
+    /// The pressure and velocity of the medium's own state.
+    fn reference(&self) -> (f64, f64) {
+        match *self {
+            Beyond::Material { p, u, .. } | Beyond::Acoustic { p, u, .. } => (p, u),
+        }
+    }
+
     /// The columns of a window row that record it: kind (0 material, 1 acoustic), then
     /// four numbers.
     fn as_row(&self) -> [f64; 5] {
@@ -152,9 +172,21 @@ struct Layer {
     drive: f64,
     u: f64,
     z: f64,
+    /// Mass over volume, kg/m3.
+    rho: f64,
     /// Where the layer is one material: its id, density (mass over volume) and
     /// mass-weighted specific internal energy.
     single: Option<(u8, f64, f64)>,
+}
+
+/// A buffer particle as it was held at the start of a step: where its step puts it
+/// back, whatever the step's rates did to it.
+struct Held<const D: usize> {
+    i: usize,
+    x: Vector<D>,
+    v: Vector<D>,
+    rho: f64,
+    e_tot: f64,
 }
 
 /// The window's own state beside the particles.
@@ -169,8 +201,20 @@ pub struct Window<const D: usize> {
     v0: f64,
     /// Width over which the piston takes the mean state next to it, m.
     reach: f64,
-    /// The piston: position (m) and the velocity it moves at this step (m/s).
+    /// The piston: position (m) and the velocity it moves at this step (m/s). Once a
+    /// buffer stands, its position is the cut plane, the window's low edge, which
+    /// moves at the buffer's velocity.
     pub piston: (f64, f64),
+    /// The pressure the buffer was last held at (Pa) and the speed a wave moves down
+    /// it relative to the edge (m/s, the sound speed of its mean state at the cut),
+    /// once one stands (outflow: buffer, after the first cut); the particles below the
+    /// edge are the buffer.
+    buffer: Option<(f64, f64)>,
+    /// When the buffer was last cut, s: the rows of the steps from then on trace the
+    /// pressure and velocity its edge was held at.
+    cut_time: f64,
+    /// The buffer's particles as held at the start of the step under way.
+    held: Vec<Held<D>>,
     /// The first lattice layer not yet in the window.
     pub next_layer: usize,
     /// The medium the piston stands for.
@@ -214,6 +258,9 @@ impl<const D: usize> Window<D> {
             v0,
             reach: WendlandC2::<D>::support(smoothing * spacing),
             piston: (f64::NAN, 0.0),
+            buffer: None,
+            cut_time: f64::NAN,
+            held: Vec::new(),
             beyond: Beyond::Acoustic {
                 p: 0.0,
                 u: 0.0,
@@ -292,6 +339,8 @@ impl<const D: usize> Window<D> {
             left: [last[10], last[11], last[12]],
         };
         self.beyond = Beyond::from_row(&last[13..18]);
+        self.buffer = last[18].is_finite().then_some((last[18], last[19]));
+        self.cut_time = last[20];
         self.ids = ids;
         self.rows = rows;
         Ok(())
@@ -325,18 +374,24 @@ impl<const D: usize> Window<D> {
             changed |= self.let_in(state, front + self.params.ahead)?;
             changed |= self.let_out(state, front)?;
         }
-        changed |= self.let_through(state);
-        if let Some(layer) = self.layer_at_piston(&state.particles)? {
-            self.piston.1 = self
-                .beyond
-                .velocity([&self.fluid, &self.metal], layer.drive)?;
-        }
-        let (x, u) = self.piston;
-        domain.axes[0] = Axis::Walls {
-            lo: Some(Wall {
+        let lo = if self.buffer.is_some() {
+            self.hold_buffer(state)?;
+            None
+        } else {
+            changed |= self.let_through(state);
+            if let Some(layer) = self.layer_at_piston(&state.particles)? {
+                self.piston.1 = self
+                    .beyond
+                    .velocity([&self.fluid, &self.metal], layer.drive)?;
+            }
+            let (x, u) = self.piston;
+            Some(Wall {
                 x0: x - u * t,
                 velocity: u,
-            }),
+            })
+        };
+        domain.axes[0] = Axis::Walls {
+            lo,
             hi: Some(Wall {
                 x0: self.right_wall(0.0),
                 velocity: -self.v0,
@@ -396,6 +451,12 @@ impl<const D: usize> Window<D> {
             return Ok(false);
         }
         let cut = front - self.params.behind;
+        if self.params.outflow == Outflow::Buffer {
+            if !self.quiet(&state.particles, cut) {
+                return Ok(false);
+            }
+            return self.cut_to_buffer(state, cut).map(|()| true);
+        }
         let p = &mut state.particles;
         // The piston goes halfway between the last layer below the cut and the first
         // above it (each the mean x of the particles within a layer's width of the
@@ -498,19 +559,26 @@ impl<const D: usize> Window<D> {
     /// The mean state of the particles within the kernel's reach of the piston (None
     /// when there are none).
     fn layer_at_piston(&self, p: &Particles<D>) -> Result<Option<Layer>, String> {
+        self.mean_state(p, |x| x < self.piston.0 + self.reach)
+    }
+
+    /// The mean state of the particles whose x satisfies `among` (None when there are
+    /// none); its drive is that of the layer of them next to the piston.
+    fn mean_state(
+        &self,
+        p: &Particles<D>,
+        among: impl Fn(f64) -> bool,
+    ) -> Result<Option<Layer>, String> {
         let materials = [&self.fluid, &self.metal];
         let (mut volume, mut mass, mut pv, mut momentum, mut compliance, mut energy) =
             (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         let mut ids = [false; 2];
         // The first layer: the particles within one layer's width (as compressed there)
         // of the piston, whose images it moves.
-        let first_layer = self.mean_layer_width(
-            p,
-            (0..p.len()).filter(|&i| p.x[i][0] < self.piston.0 + self.reach),
-        );
+        let first_layer = self.mean_layer_width(p, (0..p.len()).filter(|&i| among(p.x[i][0])));
         let (mut weights, mut weighted_p) = (0.0, 0.0);
         for i in 0..p.len() {
-            if p.x[i][0] >= self.piston.0 + self.reach {
+            if !among(p.x[i][0]) {
                 continue;
             }
             let m = materials[usize::from(p.material[i]).min(1)];
@@ -555,14 +623,212 @@ impl<const D: usize> Window<D> {
             },
             u: momentum / mass,
             z: (rho * bulk).sqrt(),
+            rho,
             single: single.map(|id| (id, rho, energy / mass)),
         }))
     }
 
-    /// After a step of `dt` that ended at `state`: move the piston on and book the row.
-    pub fn stepped(&mut self, state: &State<D>, dt: f64) {
+    /// After a step of `dt` that ended at `state`: put the buffer where its own
+    /// motion takes it, as held (booking what that changes as having entered), move
+    /// the piston on and book the row.
+    pub fn stepped(&mut self, state: &mut State<D>, dt: f64) {
+        let p = &mut state.particles;
+        for h in self.held.drain(..) {
+            let i = h.i;
+            self.books.entered[1] += p.m[i] * (h.v[0] - p.v[i][0]);
+            self.books.entered[2] += p.m[i] * (h.e_tot - p.e_tot[i]);
+            p.x[i] = h.x;
+            p.x[i][0] += h.v[0] * dt;
+            p.v[i] = h.v;
+            p.rho[i] = h.rho;
+            p.e_tot[i] = h.e_tot;
+        }
         self.piston.0 += self.piston.1 * dt;
         self.record(state);
+    }
+
+    /// Cut at `cut` (m) into a buffer: what lies more than two kernel supports below
+    /// the cut leaves, what lies between is the buffer (its particles' neighbours
+    /// within the window's reach have their own neighbours all round, so the buffer's
+    /// far side, which has none beyond it, never shows in the window), and the medium
+    /// beyond is the buffer's mean state, which it is held at until the next cut.
+    fn cut_to_buffer(&mut self, state: &mut State<D>, cut: f64) -> Result<(), String> {
+        let depth = 2.0 * self.reach;
+        let p = &mut state.particles;
+        let keep: Vec<bool> = p.x.iter().map(|x| x[0] >= cut - depth).collect();
+        self.remove(p, &keep);
+        self.piston.0 = cut;
+        let Some(layer) = self.mean_state(p, |x| x < cut)? else {
+            return Err(format!(
+                "window: nothing lies within {depth:e} m below the cut at {cut:e} m"
+            ));
+        };
+        let (beyond, pressure) = match layer.single {
+            Some((id, rho, e)) => {
+                let p = [&self.fluid, &self.metal][usize::from(id)]
+                    .eos
+                    .state(rho, e)
+                    .map_err(|err| format!("window: the buffer's mean state: {err:?}"))?
+                    .p;
+                let u = layer.u;
+                (Beyond::Material { id, rho, e, p, u }, p)
+            }
+            None => (
+                Beyond::Acoustic {
+                    p: layer.p,
+                    u: layer.u,
+                    z: layer.z,
+                },
+                layer.p,
+            ),
+        };
+        self.beyond = beyond;
+        // Wood's sound speed of the buffer's mean state (its own where it is one material).
+        self.buffer = Some((pressure, layer.z / layer.rho));
+        self.cut_time = state.t;
+        self.piston.1 = layer.u;
+        Ok(())
+    }
+
+    /// Whether a cut at `cut` (m) finds the material it would make the buffer, and
+    /// the kept layers within reach above it, at one velocity: the layer means of x
+    /// velocity there within [`QUIET`] of v0 of each other. A wave inside the buffer
+    /// when it is cut would stand there with nothing to carry it on (the buffer
+    /// carries on only what crosses its edge), and its particles, which no force
+    /// slows, would run into each other.
+    fn quiet(&self, p: &Particles<D>, cut: f64) -> bool {
+        let (lo, hi) = (cut - 2.0 * self.reach, cut + self.reach);
+        let among: Vec<usize> = (0..p.len())
+            .filter(|&i| p.x[i][0] >= lo && p.x[i][0] < hi)
+            .collect();
+        let width = self.mean_layer_width(p, among.iter().copied());
+        let bins = ((hi - lo) / width).ceil().max(1.0) as usize;
+        let mut sums = vec![(0.0, 0.0); bins];
+        for &i in &among {
+            let k = (((p.x[i][0] - lo) / width) as usize).min(bins - 1);
+            sums[k].0 += p.m[i] * p.v[i][0];
+            sums[k].1 += p.m[i];
+        }
+        let means: Vec<f64> = sums
+            .iter()
+            .filter(|s| s.1 > 0.0)
+            .map(|s| s.0 / s.1)
+            .collect();
+        let spread = means.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            - means.iter().cloned().fold(f64::INFINITY, f64::min);
+        spread < QUIET * self.v0
+    }
+
+    /// Hold the buffer for the step about to start. Its edge takes the pressure of
+    /// the first kept layer above it and the velocity the medium beyond answers that
+    /// with; a buffer particle at depth s below the edge takes what the edge had s / c
+    /// earlier (c the buffer's sound speed), as an outgoing wave would bring it there,
+    /// so the buffer goes on with the wave's profile rather than standing flat against
+    /// it. Each particle keeps its own departure from the mean (water and gold at
+    /// their own pressures): the changes since the last step are shifted onto it, its
+    /// density along its isentrope (dp = c^2 drho). What the shift changes is booked
+    /// as having entered.
+    fn hold_buffer(&mut self, state: &mut State<D>) -> Result<(), String> {
+        let edge = self.piston.0;
+        let c = self.buffer.map_or(f64::NAN, |(_, c)| c);
+        let p = &mut state.particles;
+        let interior = |x: f64| x >= edge && x < edge + self.reach;
+        let drive = match self.mean_state(p, interior)? {
+            Some(layer) => layer.drive,
+            None => self.buffer.map_or(0.0, |(p, _)| p),
+        };
+        let u = self.beyond.velocity([&self.fluid, &self.metal], drive)?;
+        // What the edge was held at since the cut (each step's start time, pressure and
+        // velocity), and now; before it, the buffer's mean state at the cut.
+        let reference = self.beyond.reference();
+        // Only as far back as the deepest particle's delay (with a margin) is needed.
+        let row = |r: usize| &self.rows[r * WINDOW_COLS..(r + 1) * WINDOW_COLS];
+        let sample = |r: usize| (row(r - 1)[0], row(r)[18], row(r)[2]);
+        let horizon = state.t - 4.0 * self.reach / c;
+        let mut start = self.rows.len() / WINDOW_COLS;
+        while start > 1 && sample(start - 1).0 >= self.cut_time {
+            start -= 1;
+            if sample(start).0 < horizon {
+                break;
+            }
+        }
+        let mut trace: Vec<(f64, f64, f64)> =
+            (start..self.rows.len() / WINDOW_COLS).map(sample).collect();
+        let t_prev = trace.last().map_or(f64::NEG_INFINITY, |s| s.0);
+        trace.push((state.t, drive, u));
+        let at = |tau: f64| -> (f64, f64) {
+            let k = trace.partition_point(|s| s.0 <= tau);
+            if k == 0 {
+                return reference;
+            }
+            let (t0, p0, u0) = trace[k - 1];
+            match trace.get(k) {
+                Some(&(t1, p1, u1)) => {
+                    let w = (tau - t0) / (t1 - t0);
+                    (p0 + w * (p1 - p0), u0 + w * (u1 - u0))
+                }
+                None => (p0, u0),
+            }
+        };
+        let materials = [&self.fluid, &self.metal];
+        self.held.clear();
+        for i in (0..p.len()).filter(|&i| p.x[i][0] < edge) {
+            let delay = (edge - p.x[i][0]) / c;
+            let (p1, u1) = at(state.t - delay);
+            let (p0, u0) = at(t_prev - delay);
+            let (dp, du) = (p1 - p0, u1 - u0);
+            let (m_before, e_before) = (p.m[i] * p.v[i][0], p.m[i] * p.e_tot[i]);
+            let mut e = p.internal_energy(i);
+            if dp != 0.0 {
+                let m = materials[usize::from(p.material[i]).min(1)];
+                let s = m
+                    .eos
+                    .state(p.rho[i], e)
+                    .map_err(|err| format!("window: buffer particle {i} ({}): {err:?}", m.name))?;
+                let drho = dp / (s.c * s.c);
+                e += s.p / (p.rho[i] * p.rho[i]) * drho;
+                p.rho[i] += drho;
+            }
+            p.v[i][0] += du;
+            p.e_tot[i] = e + 0.5 * p.v[i].norm_squared();
+            self.books.entered[1] += p.m[i] * p.v[i][0] - m_before;
+            self.books.entered[2] += p.m[i] * p.e_tot[i] - e_before;
+            self.held.push(Held {
+                i,
+                x: p.x[i],
+                v: p.v[i],
+                rho: p.rho[i],
+                e_tot: p.e_tot[i],
+            });
+        }
+        self.buffer = Some((drive, c));
+        self.piston.1 = u;
+        Ok(())
+    }
+
+    /// The window's low edge where a buffer stands behind it: the particles below it
+    /// are the buffer, outside the window (None while the piston stands).
+    pub fn buffer_edge(&self) -> Option<f64> {
+        self.buffer.map(|_| self.piston.0)
+    }
+
+    /// The state and identities of the particles in the window proper: all of them
+    /// while the piston stands, those above the edge once a buffer stands.
+    pub fn interior(&self, state: &State<D>) -> (State<D>, Vec<f64>) {
+        let Some(edge) = self.buffer_edge() else {
+            return (state.clone(), self.ids.clone());
+        };
+        let keep: Vec<bool> = state.particles.x.iter().map(|x| x[0] >= edge).collect();
+        let mut inside = state.clone();
+        retain(&mut inside.particles, &keep);
+        let ids = self
+            .ids
+            .iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(id, _)| *id)
+            .collect();
+        (inside, ids)
     }
 
     fn record(&mut self, state: &State<D>) {
@@ -583,6 +849,8 @@ impl<const D: usize> Window<D> {
             b.left[2],
         ]);
         self.rows.extend_from_slice(&self.beyond.as_row());
+        let (p, c) = self.buffer.unwrap_or((f64::NAN, f64::NAN));
+        self.rows.extend_from_slice(&[p, c, self.cut_time]);
     }
 }
 
@@ -619,14 +887,18 @@ pub fn everyone<const D: usize>(
     )
 }
 
-/// The window's outflows, read back from its rows ([`WINDOW_COLS`] columns each): the
-/// time and piston position of every step in which material left through the piston
-/// (a cut, or particles let through). Each sends a wave into the window from behind,
-/// which the analysis keeps its measures ahead of.
+/// The window's outflows that disturb it, read back from its rows ([`WINDOW_COLS`]
+/// columns each): the time and piston position of every step in which material left
+/// through a mirror piston (a cut, or particles let through). Each sends a wave into
+/// the window from behind, which the analysis keeps its measures ahead of. A cut into
+/// a buffer (the row after it holds the buffer's pressure) is not one: over the
+/// suspension it disturbs the window's pressure by about 1 % of the jump and its
+/// velocity by under 1 %, uniformly, which moves no phase against the other
+/// (tests/window.rs, docs/window.md).
 pub fn outflows(rows: &[f64]) -> Vec<(f64, f64)> {
     let rows: Vec<&[f64]> = rows.chunks_exact(WINDOW_COLS).collect();
     rows.windows(2)
-        .filter(|w| w[1][10] > w[0][10])
+        .filter(|w| w[1][10] > w[0][10] && !w[1][18].is_finite())
         .map(|w| (w[1][0], w[1][1]))
         .collect()
 }
@@ -698,10 +970,18 @@ pub fn over_everyone<const D: usize>(
 mod tests {
     use super::{WINDOW_COLS, outflows};
 
-    /// A window row at time t with the piston at x and `left` kg gone.
+    /// A window row at time t with the piston at x and `left` kg gone, no buffer.
     fn row(t: f64, x: f64, left: f64) -> Vec<f64> {
         let mut r = vec![0.0; WINDOW_COLS];
         (r[0], r[1], r[10]) = (t, x, left);
+        (r[18], r[19], r[20]) = (f64::NAN, f64::NAN, f64::NAN);
+        r
+    }
+
+    /// The same row with a buffer held at 20 GPa behind the window.
+    fn buffered(t: f64, x: f64, left: f64) -> Vec<f64> {
+        let mut r = row(t, x, left);
+        (r[18], r[19], r[20]) = (20e9, 3000.0, 2.0);
         r
     }
 
@@ -718,5 +998,18 @@ mod tests {
         assert_eq!(outflows(&rows), [(2.0, 0.5), (4.0, 0.7)]);
         assert!(outflows(&row(0.0, 0.0, 0.0)).is_empty());
         assert!(outflows(&[]).is_empty());
+    }
+
+    #[test]
+    fn cuts_into_a_buffer_are_no_outflows() {
+        let rows: Vec<f64> = [
+            row(0.0, -1.0, 0.0),
+            row(1.0, -0.9, 0.5),
+            buffered(2.0, 0.5, 3.0),
+            buffered(3.0, 0.6, 3.0),
+            buffered(4.0, 0.7, 3.5),
+        ]
+        .concat();
+        assert_eq!(outflows(&rows), [(1.0, -0.9)]);
     }
 }
