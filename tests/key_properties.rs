@@ -50,6 +50,7 @@ const FIELDS: &[&str] = &[
     "geometry.window.fluid",
     "geometry.window.ahead",
     "geometry.window.behind",
+    "geometry.window.outflow",
     "relax.p0",
     "relax.tolerance",
     "relax.max_steps",
@@ -168,6 +169,8 @@ fn perturbed(leaf: &Value) -> Vec<Value> {
                 "van_leer" => "minmod",
                 "star" => "centred",
                 "centred" => "star",
+                "buffer" => "mirror",
+                "mirror" => "buffer",
                 // Swapping materials is a new scene, checked below.
                 "water" | "gold" | "sod-gas" => return vec![],
                 other => panic!("no perturbation for '{other}'"),
