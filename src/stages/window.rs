@@ -18,14 +18,16 @@
 //! nanosecond. The reflection is measured in tests/window.rs. When more than `behind`
 //! of material lies behind the front, the material farther back leaves and the piston
 //! moves up to the cut. With the default outflow (a buffer), the piston stands only
-//! until the first cut: from then on the cut material itself, one kernel support deep
+//! until the first cut: from then on the cut material itself, two kernel supports deep
 //! behind the cut plane, is the window's low end. Its particles are neighbours like
-//! any other but are not stepped: each step they move on at their own velocity, their
-//! pressure shifted to that of the first kept layer and their velocity to what the
-//! medium beyond answers it with (the same answer the piston took), so a wave arriving
-//! from the window goes on into them, and the kept particles see real neighbours
-//! where the removed ones were, in a disordered 3D layer too. Ahead, a wall moving with the undisturbed suspension (-v0)
-//! closes the window; the lattice layers beyond it enter, at their full-box positions,
+//! any other but are not stepped: each step they move on at their own velocity and
+//! take what the window's edge had s / c earlier (s their depth), the edge held at
+//! the first kept layer's pressure and the velocity the medium beyond answers it with
+//! (the same answer the piston took). So a wave arriving from the window goes on into
+//! them with its profile, and the kept particles see real neighbours where the removed
+//! ones were, in a disordered 3D layer too. Cuts wait until the flow where they would
+//! cut is quiet. Ahead, a wall moving with the undisturbed suspension (-v0) closes the
+//! window; the lattice layers beyond it enter, at their full-box positions,
 //! whenever fewer than `ahead` metres lie ahead of the front. At P0 = 0 the undisturbed
 //! suspension exerts nothing on anything, so a layer's entry changes no rate.
 //!
