@@ -192,9 +192,9 @@ pub struct WindowParams {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outflow {
-    /// The cut material itself, one kernel support deep, held on the outgoing
-    /// acoustic line: the kept particles see real neighbours where the removed ones
-    /// were.
+    /// The cut material itself, two kernel supports deep, held on the outgoing wave's
+    /// line with a delay that carries the wave on into it: the kept particles see real
+    /// neighbours where the removed ones were.
     #[default]
     Buffer,
     /// A mirror-ghost piston at the cut: exact for an ordered lattice (1D), but in a

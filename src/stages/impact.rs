@@ -235,9 +235,9 @@ impl<const D: usize> Observer<D> for Recorder<'_, D> {
             totals.momentum[0],
         ]);
         // A window's time series is of the window proper: a buffer behind it is outside.
-        let observed = match &self.window {
-            Some(w) if w.buffer_edge().is_some() => self.series.observe(&w.interior(state).0),
-            _ => self.series.observe(state),
+        let observed = match self.window.as_ref().and_then(|w| w.interior(state)) {
+            Some((inside, _)) => self.series.observe(&inside),
+            None => self.series.observe(state),
         };
         if let Err(e) = observed {
             self.error = Some(e);
@@ -491,10 +491,11 @@ impl ImpactStage {
                 return Err(format!("checkpoint: {e}").into());
             }
             // A window's snapshot holds the window proper: a buffer behind it is outside.
-            let inside = recorder.window.as_ref().map(|w| w.interior(&state));
-            let (shown, ids) = match &inside {
-                Some((s, ids)) => (s, Some(identities(ids))),
-                None => (&state, None),
+            let inside = recorder.window.as_ref().and_then(|w| w.interior(&state));
+            let (shown, ids) = match (&recorder.window, &inside) {
+                (_, Some((s, ids))) => (s, Some(identities(ids))),
+                (Some(w), None) => (&state, Some(identities(&w.ids))),
+                (None, None) => (&state, None),
             };
             work::write_checked(&snap, |tmp| {
                 write_state_with(tmp, shown, &names, &[], ids.as_slice())

@@ -181,6 +181,25 @@ struct Layer {
     single: Option<(u8, f64, f64)>,
 }
 
+/// The buffer behind the window, once one stands: the particles below the window's
+/// edge (the piston's position).
+#[derive(Clone, Copy, Debug)]
+struct Buffer {
+    /// The pressure its edge was last held at, Pa.
+    pressure: f64,
+    /// The speed a wave moves down it relative to the edge, m/s: the sound speed of its
+    /// mean state at the cut (Wood's for a mixture).
+    wave_speed: f64,
+    /// When it was last cut, s: the rows of the steps from then on trace the pressure
+    /// and velocity its edge was held at.
+    cut_time: f64,
+}
+
+/// How deep the buffer behind a cut is, in kernel supports: its particles within the
+/// window's reach have their own neighbours all round, so the buffer's far side, which
+/// has none beyond it, never shows in the window.
+const BUFFER_SUPPORTS: f64 = 2.0;
+
 /// A buffer particle as it was held at the start of a step: where its step puts it
 /// back, whatever the step's rates did to it.
 struct Held<const D: usize> {
@@ -207,14 +226,8 @@ pub struct Window<const D: usize> {
     /// buffer stands, its position is the cut plane, the window's low edge, which
     /// moves at the buffer's velocity.
     pub piston: (f64, f64),
-    /// The pressure the buffer was last held at (Pa) and the speed a wave moves down
-    /// it relative to the edge (m/s, the sound speed of its mean state at the cut),
-    /// once one stands (outflow: buffer, after the first cut); the particles below the
-    /// edge are the buffer.
-    buffer: Option<(f64, f64)>,
-    /// When the buffer was last cut, s: the rows of the steps from then on trace the
-    /// pressure and velocity its edge was held at.
-    cut_time: f64,
+    /// The buffer, once one stands (outflow: buffer, after the first cut).
+    buffer: Option<Buffer>,
     /// The buffer's particles as held at the start of the step under way.
     held: Vec<Held<D>>,
     /// The first lattice layer not yet in the window.
@@ -261,7 +274,6 @@ impl<const D: usize> Window<D> {
             reach: WendlandC2::<D>::support(smoothing * spacing),
             piston: (f64::NAN, 0.0),
             buffer: None,
-            cut_time: f64::NAN,
             held: Vec::new(),
             beyond: Beyond::Acoustic {
                 p: 0.0,
@@ -341,8 +353,11 @@ impl<const D: usize> Window<D> {
             left: [last[10], last[11], last[12]],
         };
         self.beyond = Beyond::from_row(&last[13..18]);
-        self.buffer = last[18].is_finite().then_some((last[18], last[19]));
-        self.cut_time = last[20];
+        self.buffer = last[18].is_finite().then_some(Buffer {
+            pressure: last[18],
+            wave_speed: last[19],
+            cut_time: last[20],
+        });
         self.ids = ids;
         self.rows = rows;
         Ok(())
@@ -376,8 +391,8 @@ impl<const D: usize> Window<D> {
             changed |= self.let_in(state, front + self.params.ahead)?;
             changed |= self.let_out(state, front)?;
         }
-        let lo = if self.buffer.is_some() {
-            self.hold_buffer(state)?;
+        let lo = if let Some(buffer) = self.buffer {
+            self.hold_buffer(state, buffer)?;
             None
         } else {
             changed |= self.let_through(state);
@@ -485,30 +500,34 @@ impl<const D: usize> Window<D> {
         let keep: Vec<bool> = p.x.iter().map(|x| x[0] >= piston + 0.3 * gap).collect();
         self.remove(p, &keep);
         self.piston.0 = piston;
-        // What lies beyond the piston now is the material it cut, continued at its
-        // state: on its own Hugoniot where it is one material, else acoustically.
         if let Some(layer) = self.layer_at_piston(p)? {
-            self.beyond = match layer.single {
-                Some((id, rho, e)) => Beyond::Material {
-                    id,
-                    rho,
-                    e,
-                    // The pressure of that mean state, so that it answers itself with u.
-                    p: [&self.fluid, &self.metal][usize::from(id)]
-                        .eos
-                        .state(rho, e)
-                        .map_err(|err| format!("window: the state beyond the piston: {err:?}"))?
-                        .p,
-                    u: layer.u,
-                },
-                None => Beyond::Acoustic {
-                    p: layer.p,
-                    u: layer.u,
-                    z: layer.z,
-                },
-            };
+            self.beyond = self.beyond_of(&layer)?;
         }
         Ok(true)
+    }
+
+    /// What lies beyond a cut through `layer`: the material it cut, continued at its
+    /// mean state, on its own Hugoniot where it is one material, else acoustically.
+    fn beyond_of(&self, layer: &Layer) -> Result<Beyond, String> {
+        Ok(match layer.single {
+            Some((id, rho, e)) => Beyond::Material {
+                id,
+                rho,
+                e,
+                // The pressure of that mean state, so that it answers itself with u.
+                p: [&self.fluid, &self.metal][usize::from(id)]
+                    .eos
+                    .state(rho, e)
+                    .map_err(|err| format!("window: the state beyond the cut: {err:?}"))?
+                    .p,
+                u: layer.u,
+            },
+            None => Beyond::Acoustic {
+                p: layer.p,
+                u: layer.u,
+                z: layer.z,
+            },
+        })
     }
 
     /// The particles that have come within a tenth of a layer of the piston leave
@@ -649,13 +668,11 @@ impl<const D: usize> Window<D> {
         self.record(state);
     }
 
-    /// Cut at `cut` (m) into a buffer: what lies more than two kernel supports below
-    /// the cut leaves, what lies between is the buffer (its particles' neighbours
-    /// within the window's reach have their own neighbours all round, so the buffer's
-    /// far side, which has none beyond it, never shows in the window), and the medium
-    /// beyond is the buffer's mean state, which it is held at until the next cut.
+    /// Cut at `cut` (m) into a buffer [`BUFFER_SUPPORTS`] kernel supports deep: what
+    /// lies deeper leaves, and the medium beyond is the buffer's mean state, which its
+    /// edge is held against until the next cut.
     fn cut_to_buffer(&mut self, state: &mut State<D>, cut: f64) -> Result<(), String> {
-        let depth = 2.0 * self.reach;
+        let depth = BUFFER_SUPPORTS * self.reach;
         let p = &mut state.particles;
         let keep: Vec<bool> = p.x.iter().map(|x| x[0] >= cut - depth).collect();
         self.remove(p, &keep);
@@ -665,29 +682,12 @@ impl<const D: usize> Window<D> {
                 "window: nothing lies within {depth:e} m below the cut at {cut:e} m"
             ));
         };
-        let (beyond, pressure) = match layer.single {
-            Some((id, rho, e)) => {
-                let p = [&self.fluid, &self.metal][usize::from(id)]
-                    .eos
-                    .state(rho, e)
-                    .map_err(|err| format!("window: the buffer's mean state: {err:?}"))?
-                    .p;
-                let u = layer.u;
-                (Beyond::Material { id, rho, e, p, u }, p)
-            }
-            None => (
-                Beyond::Acoustic {
-                    p: layer.p,
-                    u: layer.u,
-                    z: layer.z,
-                },
-                layer.p,
-            ),
-        };
-        self.beyond = beyond;
-        // Wood's sound speed of the buffer's mean state (its own where it is one material).
-        self.buffer = Some((pressure, layer.z / layer.rho));
-        self.cut_time = state.t;
+        self.beyond = self.beyond_of(&layer)?;
+        self.buffer = Some(Buffer {
+            pressure: self.beyond.reference().0,
+            wave_speed: layer.z / layer.rho,
+            cut_time: state.t,
+        });
         self.piston.1 = layer.u;
         Ok(())
     }
@@ -699,7 +699,7 @@ impl<const D: usize> Window<D> {
     /// carries on only what crosses its edge), and its particles, which no force
     /// slows, would run into each other.
     fn quiet(&self, p: &Particles<D>, cut: f64) -> bool {
-        let (lo, hi) = (cut - 2.0 * self.reach, cut + self.reach);
+        let (lo, hi) = (cut - BUFFER_SUPPORTS * self.reach, cut + self.reach);
         let among: Vec<usize> = (0..p.len())
             .filter(|&i| p.x[i][0] >= lo && p.x[i][0] < hi)
             .collect();
@@ -730,14 +730,14 @@ impl<const D: usize> Window<D> {
     /// their own pressures): the changes since the last step are shifted onto it, its
     /// density along its isentrope (dp = c^2 drho). What the shift changes is booked
     /// as having entered.
-    fn hold_buffer(&mut self, state: &mut State<D>) -> Result<(), String> {
+    fn hold_buffer(&mut self, state: &mut State<D>, buffer: Buffer) -> Result<(), String> {
         let edge = self.piston.0;
-        let c = self.buffer.map_or(f64::NAN, |(_, c)| c);
+        let c = buffer.wave_speed;
         let p = &mut state.particles;
         let interior = |x: f64| x >= edge && x < edge + self.reach;
         let drive = match self.mean_state(p, interior)? {
             Some(layer) => layer.drive,
-            None => self.buffer.map_or(0.0, |(p, _)| p),
+            None => buffer.pressure,
         };
         let u = self.beyond.velocity([&self.fluid, &self.metal], drive)?;
         // What the edge was held at since the cut (each step's start time, pressure and
@@ -748,7 +748,7 @@ impl<const D: usize> Window<D> {
         let sample = |r: usize| (row(r - 1)[0], row(r)[18], row(r)[2]);
         let horizon = state.t - 4.0 * self.reach / c;
         let mut start = self.rows.len() / WINDOW_COLS;
-        while start > 1 && sample(start - 1).0 >= self.cut_time {
+        while start > 1 && sample(start - 1).0 >= buffer.cut_time {
             start -= 1;
             if sample(start).0 < horizon {
                 break;
@@ -803,23 +803,25 @@ impl<const D: usize> Window<D> {
                 e_tot: p.e_tot[i],
             });
         }
-        self.buffer = Some((drive, c));
+        self.buffer = Some(Buffer {
+            pressure: drive,
+            ..buffer
+        });
         self.piston.1 = u;
         Ok(())
     }
 
     /// The window's low edge where a buffer stands behind it: the particles below it
     /// are the buffer, outside the window (None while the piston stands).
-    pub fn buffer_edge(&self) -> Option<f64> {
+    fn buffer_edge(&self) -> Option<f64> {
         self.buffer.map(|_| self.piston.0)
     }
 
-    /// The state and identities of the particles in the window proper: all of them
-    /// while the piston stands, those above the edge once a buffer stands.
-    pub fn interior(&self, state: &State<D>) -> (State<D>, Vec<f64>) {
-        let Some(edge) = self.buffer_edge() else {
-            return (state.clone(), self.ids.clone());
-        };
+    /// The state and identities of the particles in the window proper, those above the
+    /// edge, once a buffer stands behind it (None while the piston stands: then every
+    /// particle is in the window).
+    pub fn interior(&self, state: &State<D>) -> Option<(State<D>, Vec<f64>)> {
+        let edge = self.buffer_edge()?;
         let keep: Vec<bool> = state.particles.x.iter().map(|x| x[0] >= edge).collect();
         let mut inside = state.clone();
         retain(&mut inside.particles, &keep);
@@ -830,7 +832,7 @@ impl<const D: usize> Window<D> {
             .filter(|(_, k)| **k)
             .map(|(id, _)| *id)
             .collect();
-        (inside, ids)
+        Some((inside, ids))
     }
 
     fn record(&mut self, state: &State<D>) {
@@ -851,8 +853,10 @@ impl<const D: usize> Window<D> {
             b.left[2],
         ]);
         self.rows.extend_from_slice(&self.beyond.as_row());
-        let (p, c) = self.buffer.unwrap_or((f64::NAN, f64::NAN));
-        self.rows.extend_from_slice(&[p, c, self.cut_time]);
+        self.rows.extend_from_slice(&match self.buffer {
+            Some(b) => [b.pressure, b.wave_speed, b.cut_time],
+            None => [f64::NAN; 3],
+        });
     }
 }
 
