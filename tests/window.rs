@@ -302,14 +302,10 @@ fn buffer_lets_the_reshock_out_in_1d() {
     lets_the_reshock_out(1, (12e-6, 3e-6), 40e-6, 3e-9);
 }
 
-/// Not yet: in the 3D column (5 per D, h = 1.3 d) the buffer sends back 3.4 % of this
-/// strong reshock (12 to 31 GPa), against the piston's 0.58 %: the reshocked water next
-/// to it stands 4 % of the jump above the long window's and moves 12 m/s slower. The
-/// piston stands until the first cut, so the reshock from the contact leaves through
-/// it in the paper's window; what reaches the buffer later is weak (see
-/// `a_buffer_cuts_the_suspension_with_little_sent_back`).
+/// The same in the 3D column (5 per D, h = 1.3 d): at most 0.72 % (L1), against the
+/// piston's 0.58 %. (It was 3.4 % while each cut referred the medium beyond to the cut
+/// water's own mean state, the reshock's overshoot still passing through it.)
 #[test]
-#[ignore = "the buffer reflects 3.4 % of a strong planar reshock in 3D (docs/window.md)"]
 fn buffer_lets_the_reshock_out_in_a_3d_column() {
     lets_the_reshock_out(3, (12e-6, 3e-6), 24e-6, 1.5e-9);
 }
@@ -432,9 +428,9 @@ fn cut_against_whole(cut: &Outputs, whole: &Outputs) -> Vec<(f64, f64)> {
 /// Cuts through the disordered 3D suspension, 8 um behind the front (past the
 /// relaxation zone) from about 2 ns after the contact on, against the same window
 /// keeping everything: with the buffer the pressure over the window differs by
-/// 0.01, 0.45, 0.66 and 1.23 % of the equilibrium pressure 3, 4, 5 and 6 ns after the
+/// 0.00, 0.05, 0.55 and 1.13 % of the equilibrium pressure 3, 4, 5 and 6 ns after the
 /// contact (L1), with mirror images at the cut by 6.2, 13.8, 22.6 and 28.5 % (a
-/// rarefaction that grows with every cut); the velocity by 0.01-0.62 % of its jump
+/// rarefaction that grows with every cut); the velocity by 0.00-0.53 % of its jump
 /// against 3.3-17.8 %. From 4 ns on: the buffer's under 1.5 %
 /// and under a tenth of the mirror's.
 #[test]

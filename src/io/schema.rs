@@ -87,7 +87,7 @@ pub const SERIES: VarSpec<'static> = VarSpec {
 pub const WINDOW: VarSpec<'static> = VarSpec {
     name: "window",
     units: "mixed (see long_name)",
-    long_name: "per step: t (s), piston position (m), piston velocity (m s-1), right wall position (m), particles held, next lattice layer to enter, next particle identity, then mass (kg), x momentum (kg m s-1) and total energy (J) entered, and the same left (cumulative, per m^(3-D)), then the medium beyond the piston (kind: material id, or -1 for a mixture on its acoustic line; then density, energy, pressure, velocity, or pressure, velocity, impedance), then the buffer behind the window: the pressure its edge is held at (Pa), the speed its waves move at relative to the edge (m s-1) and the time it was last cut (s), each NaN while the piston stands",
+    long_name: "per step: t (s), piston position (m), piston velocity (m s-1), right wall position (m), particles held, next lattice layer to enter, next particle identity, then mass (kg), x momentum (kg m s-1) and total energy (J) entered, and the same left (cumulative, per m^(3-D)), then the medium beyond the piston (kind: material id, or -1 for a mixture on its acoustic line; then density, energy, pressure, velocity, or pressure, velocity, impedance), then the buffer behind the window: the pressure its edge is held at (Pa), the speed its waves move at relative to the edge (m s-1), the time it was last cut (s) and the pressure (Pa) and x velocity (m s-1) its delay line starts from, each NaN while the piston stands",
 };
 
 /// The identity (order of entry) of each particle a window holds.

@@ -21,8 +21,8 @@ use super::series::SeriesRecorder;
 use super::window::{self, WINDOW_COLS, Window, over_everyone};
 use super::{as_pairs, output_attributes, scene};
 use crate::config::{
-    EnergySplitName, ImpactParams, LimiterName, MonaghanFormName, OrderName, PipelineConfig,
-    SchemeKind,
+    EnergySplitName, ImpactParams, LimiterName, MonaghanFormName, OrderName, Outflow,
+    PipelineConfig, SchemeKind,
 };
 use crate::engine::stage::{Breakdown, Stage, StageContext, StageError};
 use crate::engine::work::{self, Verdict};
@@ -548,7 +548,20 @@ impl Stage for ImpactStage {
         3
     }
     fn params(&self) -> serde_yaml::Value {
-        serde_yaml::to_value(&self.params).expect("parameters serialise")
+        let mut params = serde_yaml::to_value(&self.params).expect("parameters serialise");
+        // A window that cuts into a buffer computes what its buffer revision says
+        // (CHANGELOG.md): a change there changes window results only, so it enters
+        // their keys alone and leaves every full-box cache valid.
+        let buffered = self
+            .config
+            .geometry
+            .window
+            .as_ref()
+            .is_some_and(|w| w.outflow == Outflow::Buffer);
+        if let (true, serde_yaml::Value::Mapping(m)) = (buffered, &mut params) {
+            m.insert("buffer_revision".into(), window::BUFFER_REVISION.into());
+        }
+        params
     }
     fn inputs(&self) -> Vec<String> {
         vec!["relax".into()]

@@ -53,13 +53,20 @@ use crate::sph::particles::{Particles, State};
 /// particle identity, then the mass, x momentum and total energy that have entered and
 /// that have left (cumulative; per unit cross-section area in 1D, length in 2D), then
 /// the medium beyond the piston (see [`Beyond`]), the pressure the buffer behind the
-/// window was last held at, the speed its waves move at relative to the window's edge
-/// and the time it was last cut (NaN while the piston stands).
-pub const WINDOW_COLS: usize = 21;
+/// window was last held at, the speed its waves move at relative to the window's edge,
+/// the time it was last cut and the pressure and x velocity its delay line starts from
+/// (NaN while the piston stands).
+pub const WINDOW_COLS: usize = 23;
 
 /// A particle counts as disturbed (behind the front) when its x velocity differs from
 /// the undisturbed -v0 by more than this share of v0.
 const DISTURBED: f64 = 1e-3;
+
+/// What the buffer computes, in the keys of window scenes that cut into one: one line
+/// per revision, the history in CHANGELOG.md.
+/// 2: at a cut the buffer is referred to the edge's own reading of pressure, and into
+///    the same material the edge's answer goes on across the cut.
+pub const BUFFER_REVISION: u32 = 2;
 
 /// A cut into a buffer waits until the layer means of x velocity where it would cut
 /// lie within this share of v0 of each other (the analysis' finest slip threshold).
@@ -122,6 +129,19 @@ impl Beyond {
                 Ok(u - shock_from_state(m, rho, e, p)?.up)
             }
             Beyond::Acoustic { p: p1, u, z } => Ok(u - (p - p1) / z),
+        }
+    }
+
+    /// Whether `other` is one material and the same one.
+    fn same_medium(&self, other: &Beyond) -> bool {
+        matches!((self, other), (Beyond::Material { id: a, .. }, Beyond::Material { id: b, .. }) if a == b)
+    }
+
+    /// The same medium moving at `u` in its own state.
+    fn moving_at(self, u: f64) -> Self {
+        match self {
+            Beyond::Material { id, rho, e, p, .. } => Beyond::Material { id, rho, e, p, u },
+            Beyond::Acoustic { p, z, .. } => Beyond::Acoustic { p, u, z },
         }
     }
 
@@ -193,6 +213,10 @@ struct Buffer {
     /// When it was last cut, s: the rows of the steps from then on trace the pressure
     /// and velocity its edge was held at.
     cut_time: f64,
+    /// Where the delay line starts, so the buffer's particles go from their own state
+    /// to what the edge is held at: the cut material's mean x velocity (m/s) and its
+    /// mean pressure, or in a mixture the edge's reading at the cut (Pa).
+    cut_state: (f64, f64),
 }
 
 /// How deep the buffer behind a cut is, in kernel supports: its particles within the
@@ -357,6 +381,7 @@ impl<const D: usize> Window<D> {
             pressure: last[18],
             wave_speed: last[19],
             cut_time: last[20],
+            cut_state: (last[21], last[22]),
         });
         self.ids = ids;
         self.rows = rows;
@@ -682,11 +707,47 @@ impl<const D: usize> Window<D> {
                 "window: nothing lies within {depth:e} m below the cut at {cut:e} m"
             ));
         };
-        self.beyond = self.beyond_of(&layer)?;
+        // The edge is held at the pressure of the first kept layer; at the cut it
+        // reads `drive`. In a suspension that layer and the buffer hold the phases in
+        // other shares, and the phases stand apart in pressure (the gold about twice
+        // the water's behind the zone), so their mean pressures differ by gigapascals
+        // at one velocity: the buffer's state is referred to the edge's own reading.
+        let drive = self
+            .mean_state(p, |x| x >= cut && x < cut + self.reach)?
+            .map_or(layer.p, |l| l.drive);
+        let cut_into = match self.beyond_of(&layer)? {
+            Beyond::Acoustic { z, .. } => Beyond::Acoustic {
+                p: drive,
+                u: layer.u,
+                z,
+            },
+            material => material,
+        };
+        // Into the same material as before nothing more comes in from beyond than
+        // before: its state moves at the velocity the edge would have answered its
+        // pressure with, so the answer goes on across the cut. (Its own mean
+        // velocity froze whatever wave was passing, a reshock's overshoot, into every
+        // later answer.)
+        self.beyond = if cut_into.same_medium(&self.beyond) {
+            let u = self
+                .beyond
+                .velocity([&self.fluid, &self.metal], cut_into.reference().0)?;
+            cut_into.moving_at(u)
+        } else {
+            cut_into
+        };
+        // The buffer's particles go from their own state to what the edge is held at:
+        // in one material from their mean pressure, in a mixture from the edge's
+        // reading at the cut (their own mean holds the phases in other shares).
+        let from = match self.beyond {
+            Beyond::Material { .. } => layer.p,
+            Beyond::Acoustic { .. } => drive,
+        };
         self.buffer = Some(Buffer {
-            pressure: self.beyond.reference().0,
+            pressure: drive,
             wave_speed: layer.z / layer.rho,
             cut_time: state.t,
+            cut_state: (from, layer.u),
         });
         self.piston.1 = layer.u;
         Ok(())
@@ -741,8 +802,8 @@ impl<const D: usize> Window<D> {
         };
         let u = self.beyond.velocity([&self.fluid, &self.metal], drive)?;
         // What the edge was held at since the cut (each step's start time, pressure and
-        // velocity), and now; before it, the buffer's mean state at the cut.
-        let reference = self.beyond.reference();
+        // velocity), and now; before it, the state its delay line starts from.
+        let reference = buffer.cut_state;
         // Only as far back as the deepest particle's delay (with a margin) is needed.
         let row = |r: usize| &self.rows[r * WINDOW_COLS..(r + 1) * WINDOW_COLS];
         let sample = |r: usize| (row(r - 1)[0], row(r)[18], row(r)[2]);
@@ -854,8 +915,14 @@ impl<const D: usize> Window<D> {
         ]);
         self.rows.extend_from_slice(&self.beyond.as_row());
         self.rows.extend_from_slice(&match self.buffer {
-            Some(b) => [b.pressure, b.wave_speed, b.cut_time],
-            None => [f64::NAN; 3],
+            Some(b) => [
+                b.pressure,
+                b.wave_speed,
+                b.cut_time,
+                b.cut_state.0,
+                b.cut_state.1,
+            ],
+            None => [f64::NAN; 5],
         });
     }
 }
