@@ -2,7 +2,8 @@
 # (paper-window.yaml: 2000 m/s, the 4 D x 4 D cross-section, 5 per D, h = 1.3 d, the
 # centred energy split), so that the zones the full-box sweep (phi-sweep.yaml) could
 # only bound at phi 0.1 and 0.2 are measured. Each run goes to 8 ns after the shock
-# enters the suspension, before the piston's first cut. Random sequential addition
+# enters the suspension, cutting into its buffer from about 5 ns on (at phi 0.3; what
+# a cut sends back is measured in docs/window.md). Random sequential addition
 # jams before 0.35 in this cross-section, so 0.34 is the largest value.
 base: paper-window.yaml
 set:

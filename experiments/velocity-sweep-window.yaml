@@ -2,9 +2,9 @@
 # phi 0.3, the 4 D x 4 D cross-section, 5 per D, h = 1.3 d, the centred energy split),
 # so that the zones the full-box sweep (velocity-sweep.yaml) could only bound, the 0.02
 # zone at 500 m/s above all, are measured. Each run goes to 8 ns after the shock enters
-# the suspension, before the piston's first cut; the wall shock reaches the suspension
-# 86.7, 68.8, 57.0 and 48.7 ns after the impact at 500, 1000, 1500 and 2000 m/s, which
-# sets each t_end. `mesoshock study experiments/velocity-sweep-window.yaml --dry-run`
+# the suspension (cutting into its buffer once 16 um lie behind the front); the wall
+# shock reaches the suspension 86.7, 68.8, 57.0 and 48.7 ns after the impact at 500,
+# 1000, 1500 and 2000 m/s, which sets each t_end. `mesoshock study experiments/velocity-sweep-window.yaml --dry-run`
 # gives the runs; each run's own `mesoshock run --dry-run` cost is minutes to tens of
 # minutes on two cores.
 base: paper-window.yaml

@@ -6,8 +6,10 @@
 # for the 7.5 of the question.
 #
 # Sized to be affordable: the zone is steady from about 3 ns after the contact on
-# (docs/window.md), so the runs stop at 6 ns after it, before the piston's first cut;
-# and the cross-section is 3 D, not 4 D, which holds 0.56 times the particles. The
+# (docs/window.md), so the runs stop at 6 ns after it (at 5 per D the window first
+# cuts into its buffer about 5.3 ns after the contact; docs/window.md measures what a
+# cut sends back); and the cross-section is 3 D, not 4 D, which holds 0.56 times the
+# particles. The
 # 5 per D rows take minutes, 8 per D about an hour each on two cores, 10 per D several;
 # a run resumes from its checkpoints when the study is started again, so
 # `mesoshock study experiments/window-resolution.yaml` can be stopped and resumed.

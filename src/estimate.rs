@@ -71,7 +71,10 @@ pub struct Estimate {
 
 /// The compression of shocked material the window estimate allows for (the water's
 /// wall and reshock states are 1.48 and 1.73 times compressed; the paper's suspension
-/// at 2000 m/s about 1.5).
+/// at 2000 m/s about 1.5), in the particles it holds and in the pairs each has:
+/// experiments/paper-window-late.yaml's first 1579 steps ran at 8.2-9.0e4
+/// particle-steps/s on 2 threads, where the benchmark's throughput at h = 1.3 d gives
+/// 2.3e5 uncompressed and 1.4e5 compressed (docs/window.md, "Cost").
 const WINDOW_COMPRESSION: f64 = 1.6;
 
 /// The estimate for `c` on `threads` threads.
@@ -142,11 +145,18 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
         OrderName::First => 0,
         OrderName::Second => 1,
     };
-    // The pair count, which sets the cost per step, grows as h^D.
+    // The pair count, which sets the cost per step, grows as h^D; and as the density,
+    // in a window whose material is nearly all shocked.
+    let compression = if g.window.is_some() {
+        WINDOW_COMPRESSION
+    } else {
+        1.0
+    };
     let rate = match threads {
         0 | 1 => THROUGHPUT[order][0],
         t => THROUGHPUT[order][1] * t as f64 / 2.0,
-    } / i.smoothing.powi(g.dims as i32);
+    } / i.smoothing.powi(g.dims as i32)
+        / compression;
     let n = held;
     // Each snapshot: position, velocity (D each), density, energy; mass and material
     // once; a window's snapshots hold a slot for every particle that was ever in it.
