@@ -9,5 +9,10 @@ base: paper-window.yaml
 set:
   impact.t_end: 56.8e-9
   impact.snapshots: [0.8e-9, 2.0e-9, 3.0e-9, 4.0e-9, 5.0e-9, 6.0e-9, 8.0e-9]
-sweep:
+# The window must reach past the zone: at phi 0.1 with the paper-window's 16 um
+# behind the front, the 0.1 v0 zone measured 11.6-16.7 D and the 0.05 and 0.02 zones
+# filled the window (docs/results.md), so the sparse suspensions keep all they shock
+# in 8 ns (about 37 um at 0.1, 29 um at 0.2).
+zip:
   geometry.phi: [0.1, 0.2, 0.3, 0.34]
+  geometry.window.behind: [40.0e-6, 30.0e-6, 16.0e-6, 16.0e-6]
