@@ -428,9 +428,9 @@ fn cut_against_whole(cut: &Outputs, whole: &Outputs) -> Vec<(f64, f64)> {
 /// Cuts through the disordered 3D suspension, 8 um behind the front (past the
 /// relaxation zone) from about 2 ns after the contact on, against the same window
 /// keeping everything: with the buffer the pressure over the window differs by
-/// 0.00, 0.05, 0.55 and 1.13 % of the equilibrium pressure 3, 4, 5 and 6 ns after the
+/// 0.01, 0.45, 0.66 and 1.23 % of the equilibrium pressure 3, 4, 5 and 6 ns after the
 /// contact (L1), with mirror images at the cut by 6.2, 13.8, 22.6 and 28.5 % (a
-/// rarefaction that grows with every cut); the velocity by 0.00-0.53 % of its jump
+/// rarefaction that grows with every cut); the velocity by 0.01-0.62 % of its jump
 /// against 3.3-17.8 %. From 4 ns on: the buffer's under 1.5 %
 /// and under a tenth of the mirror's.
 #[test]

@@ -64,9 +64,10 @@ const DISTURBED: f64 = 1e-3;
 
 /// What the buffer computes, in the keys of window scenes that cut into one: one line
 /// per revision, the history in CHANGELOG.md.
-/// 2: at a cut the buffer is referred to the edge's own reading of pressure, and into
-///    the same material the edge's answer goes on across the cut.
-pub const BUFFER_REVISION: u32 = 2;
+/// 2: into a mixture, a cut referred the medium beyond to the edge's own reading of
+///    pressure; into the same material the edge's answer goes on across the cut.
+/// 3: into a mixture, the cut material's own mean state again (2 drifted).
+pub const BUFFER_REVISION: u32 = 3;
 
 /// A cut into a buffer waits until the layer means of x velocity where it would cut
 /// lie within this share of v0 of each other (the analysis' finest slip threshold).
@@ -214,8 +215,9 @@ struct Buffer {
     /// and velocity its edge was held at.
     cut_time: f64,
     /// Where the delay line starts, so the buffer's particles go from their own state
-    /// to what the edge is held at: the cut material's mean x velocity (m/s) and its
-    /// mean pressure, or in a mixture the edge's reading at the cut (Pa).
+    /// to what the edge is held at: the cut material's mean pressure (Pa) and x
+    /// velocity (m/s), which the medium beyond need not share (into the same material
+    /// it moves on as before).
     cut_state: (f64, f64),
 }
 
@@ -707,27 +709,16 @@ impl<const D: usize> Window<D> {
                 "window: nothing lies within {depth:e} m below the cut at {cut:e} m"
             ));
         };
-        // The edge is held at the pressure of the first kept layer; at the cut it
-        // reads `drive`. In a suspension that layer and the buffer hold the phases in
-        // other shares, and the phases stand apart in pressure (the gold about twice
-        // the water's behind the zone), so their mean pressures differ by gigapascals
-        // at one velocity: the buffer's state is referred to the edge's own reading.
-        let drive = self
-            .mean_state(p, |x| x >= cut && x < cut + self.reach)?
-            .map_or(layer.p, |l| l.drive);
-        let cut_into = match self.beyond_of(&layer)? {
-            Beyond::Acoustic { z, .. } => Beyond::Acoustic {
-                p: drive,
-                u: layer.u,
-                z,
-            },
-            material => material,
-        };
         // Into the same material as before nothing more comes in from beyond than
         // before: its state moves at the velocity the edge would have answered its
         // pressure with, so the answer goes on across the cut. (Its own mean
         // velocity froze whatever wave was passing, a reshock's overshoot, into every
-        // later answer.)
+        // later answer.) Into another medium, and from one stretch of a suspension to
+        // the next, the medium is the cut material at its own mean state: the water's
+        // Hugoniot answers the suspension's mean pressure with a velocity 85 m/s off
+        // (the phases stand apart in pressure), and referring a suspension to the
+        // edge's own reading at each cut drifted to 5 % of the pressure in 10 ns.
+        let cut_into = self.beyond_of(&layer)?;
         self.beyond = if cut_into.same_medium(&self.beyond) {
             let u = self
                 .beyond
@@ -736,18 +727,11 @@ impl<const D: usize> Window<D> {
         } else {
             cut_into
         };
-        // The buffer's particles go from their own state to what the edge is held at:
-        // in one material from their mean pressure, in a mixture from the edge's
-        // reading at the cut (their own mean holds the phases in other shares).
-        let from = match self.beyond {
-            Beyond::Material { .. } => layer.p,
-            Beyond::Acoustic { .. } => drive,
-        };
         self.buffer = Some(Buffer {
-            pressure: drive,
+            pressure: layer.p,
             wave_speed: layer.z / layer.rho,
             cut_time: state.t,
-            cut_state: (from, layer.u),
+            cut_state: (layer.p, layer.u),
         });
         self.piston.1 = layer.u;
         Ok(())
