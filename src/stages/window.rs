@@ -133,23 +133,19 @@ impl Beyond {
         }
     }
 
-    /// Whether `other` is one material and the same one.
-    fn same_medium(&self, other: &Beyond) -> bool {
-        matches!((self, other), (Beyond::Material { id: a, .. }, Beyond::Material { id: b, .. }) if a == b)
-    }
-
-    /// The same medium moving at `u` in its own state.
-    fn moving_at(self, u: f64) -> Self {
-        match self {
-            Beyond::Material { id, rho, e, p, .. } => Beyond::Material { id, rho, e, p, u },
-            Beyond::Acoustic { p, z, .. } => Beyond::Acoustic { p, u, z },
-        }
-    }
-
-    /// The pressure and velocity of the medium's own state.
-    fn reference(&self) -> (f64, f64) {
-        match *self {
-            Beyond::Material { p, u, .. } | Beyond::Acoustic { p, u, .. } => (p, u),
+    /// The medium beyond once a cut has made `cut` (the cut material at its mean
+    /// state) the low end. Into the same material as before nothing more comes in from
+    /// beyond than before: its state moves at the velocity this medium answers its
+    /// pressure with, so the answer goes on across the cut. Else it is `cut` itself.
+    fn after_cut(&self, materials: [&Material; 2], cut: Beyond) -> Result<Beyond, String> {
+        match (*self, cut) {
+            (Beyond::Material { id: old, .. }, Beyond::Material { id, rho, e, p, .. })
+                if old == id =>
+            {
+                let u = self.velocity(materials, p)?;
+                Ok(Beyond::Material { id, rho, e, p, u })
+            }
+            _ => Ok(cut),
         }
     }
 
@@ -709,31 +705,23 @@ impl<const D: usize> Window<D> {
                 "window: nothing lies within {depth:e} m below the cut at {cut:e} m"
             ));
         };
-        // Into the same material as before nothing more comes in from beyond than
-        // before: its state moves at the velocity the edge would have answered its
-        // pressure with, so the answer goes on across the cut. (Its own mean
-        // velocity froze whatever wave was passing, a reshock's overshoot, into every
-        // later answer.) Into another medium, and from one stretch of a suspension to
-        // the next, the medium is the cut material at its own mean state: the water's
-        // Hugoniot answers the suspension's mean pressure with a velocity 85 m/s off
-        // (the phases stand apart in pressure), and referring a suspension to the
-        // edge's own reading at each cut drifted to 5 % of the pressure in 10 ns.
-        let cut_into = self.beyond_of(&layer)?;
-        self.beyond = if cut_into.same_medium(&self.beyond) {
-            let u = self
-                .beyond
-                .velocity([&self.fluid, &self.metal], cut_into.reference().0)?;
-            cut_into.moving_at(u)
-        } else {
-            cut_into
-        };
+        // Into the same material the answer goes on ([`Beyond::after_cut`]): the cut
+        // water's own mean velocity froze whatever wave was passing, a reshock's
+        // overshoot, into every later answer. Into another medium, and from one
+        // stretch of a suspension to the next, the cut material's own mean state: the
+        // water's Hugoniot answers the suspension's mean pressure with a velocity
+        // 85 m/s off (the phases stand apart in pressure), and referring a suspension
+        // to the edge's own reading at each cut drifted to 5 % of the pressure in
+        // 10 ns. The edge's velocity is set by `hold_buffer`, which follows every cut.
+        self.beyond = self
+            .beyond
+            .after_cut([&self.fluid, &self.metal], self.beyond_of(&layer)?)?;
         self.buffer = Some(Buffer {
             pressure: layer.p,
             wave_speed: layer.z / layer.rho,
             cut_time: state.t,
             cut_state: (layer.p, layer.u),
         });
-        self.piston.1 = layer.u;
         Ok(())
     }
 
