@@ -133,6 +133,8 @@ struct Row {
     peak: f64,
     /// The state after the timed steps ([`fingerprint`]).
     fingerprint: String,
+    /// Evaluations of the timed steps that built the neighbour lists afresh, and all.
+    builds: (u64, u64),
 }
 
 impl Row {
@@ -198,6 +200,7 @@ fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
                 .collect(),
             peak: peak as f64 / n as f64,
             fingerprint: fingerprint(&state),
+            builds: (solver.timings.list_builds, solver.timings.evaluations),
         }
     })
 }
@@ -247,7 +250,7 @@ fn main() {
     );
     let sc = scene(big, PER_D);
     println!(
-        "{:>9} {:>6} {:>7} {:>16} {:>13} {:>14} {:>11} {:>10} {:>10}  state after",
+        "{:>9} {:>6} {:>7} {:>16} {:>13} {:>14} {:>11} {:>10} {:>10} {:>7}  state after",
         "particles",
         "order",
         "threads",
@@ -256,13 +259,14 @@ fn main() {
         "normalisation",
         "pair share",
         "bytes/part",
-        "peak B/p"
+        "peak B/p",
+        "builds"
     );
     for &order in orders {
         for threads in [1, 2] {
             let r = measure(&sc, order, threads, steps);
             println!(
-                "{:>9} {:>6} {:>7} {:>16.3e} {:>12.1}% {:>13.1}% {:>10.1}% {:>10.0} {:>10.0}  {}",
+                "{:>9} {:>6} {:>7} {:>16.3e} {:>12.1}% {:>13.1}% {:>10.1}% {:>10.0} {:>10.0} {:>7}  {}",
                 r.n,
                 format!("{order:?}"),
                 threads,
@@ -272,6 +276,7 @@ fn main() {
                 100.0 * r.pairs_share,
                 r.bytes(),
                 r.peak,
+                format!("{}/{}", r.builds.0, r.builds.1),
                 r.fingerprint
             );
             if threads == 1 {

@@ -78,6 +78,10 @@ pub struct Timings {
     pub pair_loop: f64,
     /// Periodic wrap and the end-of-step guard.
     pub update: f64,
+    /// Rate evaluations.
+    pub evaluations: u64,
+    /// Of those, the ones that built the neighbour lists afresh.
+    pub list_builds: u64,
 }
 
 /// Saved stage-start state (RK2).
@@ -156,27 +160,21 @@ impl<const D: usize> Solver<D> {
         }
     }
 
-    /// Evaluate the rates of `state` at time t into the solver's rate buffer. A step's
-    /// second stage (`second_stage`) keeps the first stage's neighbour lists where they
-    /// still hold; the first stage always rebuilds, so a step depends on the state at
-    /// its start alone (and a resumed run repeats it exactly). The pair normalisation is
-    /// recomputed at both stages: keeping it moved the wall-shock pressure by 0.25 %.
-    fn evaluate(
-        &mut self,
-        state: &State<D>,
-        t: f64,
-        second_stage: bool,
-    ) -> Result<RateSummary<D>, PhysicsError> {
+    /// Evaluate the rates of `state` at time t into the solver's rate buffer. The
+    /// neighbour lists are kept from one evaluation to the next while they provably
+    /// hold every pair within support ([`Neighbourhood::refresh`]); the passes see
+    /// those pairs alone, so the rates are the same whichever build the lists come
+    /// from. The pair normalisation is recomputed at every evaluation: keeping it over
+    /// a step's two stages moved the wall-shock pressure by 0.25 %.
+    fn evaluate(&mut self, state: &State<D>, t: f64) -> Result<RateSummary<D>, PhysicsError> {
         let parts = &state.particles;
         let clock = Instant::now();
-        if second_stage {
-            self.hood
-                .refresh(parts, &self.materials, &self.domain, t)
-                .map(|_kept| ())
-        } else {
-            self.hood.build(parts, &self.materials, &self.domain, t)
-        }
-        .map_err(|f| self.locate(state, f))?;
+        let kept = self
+            .hood
+            .refresh(parts, &self.materials, &self.domain, t)
+            .map_err(|f| self.locate(state, f))?;
+        self.timings.evaluations += 1;
+        self.timings.list_builds += u64::from(!kept);
         let built = Instant::now();
         if self.scheme.needs_gradients() {
             self.hood.compute_gradients();
@@ -198,7 +196,7 @@ impl<const D: usize> Solver<D> {
         &mut self,
         state: &State<D>,
     ) -> Result<(&[Rate<D>], RateSummary<D>), PhysicsError> {
-        let s = self.evaluate(state, state.t, false)?;
+        let s = self.evaluate(state, state.t)?;
         Ok((&self.rates, s))
     }
 
@@ -211,7 +209,7 @@ impl<const D: usize> Solver<D> {
         t_limit: f64,
     ) -> Result<StepReport<D>, PhysicsError> {
         let t0 = state.t;
-        let s0 = self.evaluate(state, t0, false)?;
+        let s0 = self.evaluate(state, t0)?;
         let mut choice = self.rule.choose(&s0.scales);
         let floor = self.rule.floor(&s0.scales);
         if choice.dt < floor {
@@ -246,7 +244,7 @@ impl<const D: usize> Solver<D> {
                     t: t0 + dt,
                     step: state.step,
                 };
-                let s1 = self.evaluate(&mid, t0 + dt, true);
+                let s1 = self.evaluate(&mid, t0 + dt);
                 state.particles = mid.particles;
                 let s1 = s1.map_err(|mut e| {
                     // The error belongs to the step that starts at t0; so does the state.

@@ -502,6 +502,14 @@ impl ImpactStage {
             })?;
         }
         recorder.progress.finish();
+        let t = solver.timings;
+        if t.evaluations > 0 {
+            note!(
+                "impact: neighbour lists built at {} of {} evaluations",
+                t.list_builds,
+                t.evaluations
+            );
+        }
         // Only one snapshot at a time in memory from here on.
         drop((solver, state));
         let attrs = output_attributes(self.name(), ctx.key, &self.params, &[])?;

@@ -68,6 +68,65 @@ impl Default for Smoothing {
     }
 }
 
+/// How far the points moved between two evaluations, as [`Neighbourhood::refresh`]
+/// needs it: the box of their displacements, the largest deviation from one reference
+/// displacement, the largest growth of a size, and the largest change of each wall gap.
+#[derive(Clone, Copy, Debug)]
+struct Moves<const D: usize> {
+    lo: Vector<D>,
+    hi: Vector<D>,
+    from_reference: f64,
+    grow: f64,
+    gap: [f64; 2],
+}
+
+impl<const D: usize> Moves<D> {
+    fn none() -> Self {
+        Self {
+            lo: Vector::repeat(f64::INFINITY),
+            hi: Vector::repeat(f64::NEG_INFINITY),
+            from_reference: 0.0,
+            grow: f64::NEG_INFINITY,
+            gap: [0.0; 2],
+        }
+    }
+
+    fn add(&mut self, moved: Vector<D>, reference: Vector<D>) {
+        self.lo = self.lo.inf(&moved);
+        self.hi = self.hi.sup(&moved);
+        let deviation = (moved - reference).norm();
+        // A displacement that is not a number must not pass for no move.
+        self.from_reference = if deviation.is_finite() {
+            self.from_reference.max(deviation)
+        } else {
+            f64::INFINITY
+        };
+    }
+
+    fn join(&self, other: &Self) -> Self {
+        Self {
+            lo: self.lo.inf(&other.lo),
+            hi: self.hi.sup(&other.hi),
+            from_reference: self.from_reference.max(other.from_reference),
+            grow: self.grow.max(other.grow),
+            gap: [self.gap[0].max(other.gap[0]), self.gap[1].max(other.gap[1])],
+        }
+    }
+
+    /// The most any two points can have come closer: twice the largest deviation
+    /// from a common displacement, either the reference's or the box's centre (half
+    /// the box's diagonal from every displacement in it).
+    fn closing(&self) -> f64 {
+        if self.from_reference == f64::INFINITY {
+            return f64::INFINITY;
+        }
+        if self.hi[0] < self.lo[0] {
+            return 0.0;
+        }
+        (2.0 * self.from_reference).min((self.hi - self.lo).norm())
+    }
+}
+
 /// Views, ghosts, grid and gradients of one evaluation.
 #[derive(Debug, Default)]
 pub struct Neighbourhood<const D: usize> {
@@ -90,6 +149,13 @@ pub struct Neighbourhood<const D: usize> {
     reach: f64,
     /// Slack of the lists at the last full build, m: SKIN alpha d_min.
     list_slack: f64,
+    /// How much of the slack the evaluations since the last full build have used up
+    /// (m): the sum, over them, of the most any two points' separation can have
+    /// changed, plus alpha times the growth of the largest size.
+    slack_used: f64,
+    /// Per wall plane, the sum over the same evaluations of the most any particle's
+    /// gap to it can have changed, m.
+    gap_used: [f64; 2],
     /// Per-point gradients (empty unless requested).
     pub gradients: Vec<Gradient<D>>,
     /// Forward neighbour lists (only j > i, so each pair is listed once; ghosts come
@@ -115,6 +181,8 @@ impl<const D: usize> Neighbourhood<D> {
         domain: &Domain<D>,
         t: f64,
     ) -> Result<(), ParticleFailure> {
+        // Until this build is through, nothing may be kept from it.
+        self.slack_used = f64::INFINITY;
         self.planes = wall_planes(domain, t);
         let n = parts.len();
         self.n_real = n;
@@ -181,14 +249,21 @@ impl<const D: usize> Neighbourhood<D> {
             .build(&self.points, support, reach, domain)
             .map_err(|msg| (0, Failure::Neighbours(msg)))?;
         self.build_lists();
+        self.slack_used = 0.0;
+        self.gap_used = [0.0; 2];
         Ok(())
     }
 
     /// Re-derive the points of `parts` at time t, keeping the ghost set and the
-    /// neighbour lists of the last full build when they still hold every pair: no pair
+    /// neighbour lists of the last full build while they still hold every pair: no pair
     /// outside the lists can have closed to within its support, and no particle without
-    /// a ghost can have come within a support of its wall. Otherwise rebuild. Returns
-    /// whether the lists were kept. (The step's second stage: positions moved by dt v.)
+    /// a ghost can have come within a support of its wall, over all the evaluations
+    /// since that build. Otherwise rebuild. Returns whether the lists were kept.
+    ///
+    /// Every pass visits the pairs within support alone, in index order, so what it
+    /// sums is the same whichever build the lists come from: keeping them changes no
+    /// result, and a resumed run (which starts with a build) repeats an uninterrupted
+    /// one bit for bit.
     pub fn refresh(
         &mut self,
         parts: &Particles<D>,
@@ -197,78 +272,84 @@ impl<const D: usize> Neighbourhood<D> {
         t: f64,
     ) -> Result<bool, ParticleFailure> {
         let n = parts.len();
-        if n != self.n_real || n == 0 || self.lists.len() != n {
+        let planes = wall_planes(domain, t);
+        let same_walls = planes.len() == self.planes.len()
+            && planes
+                .iter()
+                .zip(&self.planes)
+                .all(|(a, b)| a.axis == b.axis && a.side == b.side);
+        if n != self.n_real || n == 0 || self.lists.len() != n || !same_walls {
             self.build(parts, materials, domain, t)?;
             return Ok(false);
         }
-        let old_planes = std::mem::replace(&mut self.planes, wall_planes(domain, t));
-        let reference = parts.x[0] - self.points[0].x;
+        let old_planes = std::mem::replace(&mut self.planes, planes);
+        let grid = &self.grid;
+        let reference = grid.displacement(&self.points[0].x, &parts.x[0]);
         let planes = &self.planes;
         let eta = self.smoothing.0;
-        // Per chunk: first failure, largest deviation from the reference displacement,
-        // largest growth of d, largest change of each wall gap.
-        type Moves = (Option<ParticleFailure>, f64, f64, [f64; 2]);
         let wall_shift: Vec<f64> = old_planes
             .iter()
             .zip(planes.iter())
             .map(|(o, p)| p.x - o.x)
             .collect();
-        let (fail, dev, grow, gap) = self.points[..n]
+        let (fail, moves) = self.points[..n]
             .par_chunks_mut(CHUNK)
             .enumerate()
             .map(|(c, chunk)| {
-                let mut m: Moves = (None, 0.0, 0.0, [0.0; 2]);
+                let mut m = Moves::<D>::none();
                 for (k, slot) in chunk.iter_mut().enumerate() {
                     let i = c * CHUNK + k;
                     match derive(parts, materials, planes, i, eta) {
                         Ok(p) => {
-                            let moved = p.x - slot.x;
-                            m.1 = m.1.max((moved - reference).norm());
-                            m.2 = m.2.max(p.d - slot.d);
+                            // Across a periodic boundary the wrap is no move.
+                            let moved = grid.displacement(&slot.x, &p.x);
+                            m.add(moved, reference);
+                            m.grow = m.grow.max(p.d - slot.d);
                             for (w, plane) in planes.iter().enumerate() {
                                 let change = (moved[plane.axis] - wall_shift[w]).abs();
-                                m.3[w] = m.3[w].max(change);
+                                m.gap[w] = m.gap[w].max(change);
                             }
                             *slot = p;
                         }
-                        Err(f) => {
-                            m.0 = Some((i, f));
-                            return m;
-                        }
+                        Err(f) => return (Some((i, f)), m),
                     }
                 }
-                m
+                (None, m)
             })
             .reduce(
-                || (None, 0.0, 0.0, [0.0; 2]),
-                |a, b| {
-                    (
-                        first_failure(a.0, b.0),
-                        a.1.max(b.1),
-                        a.2.max(b.2),
-                        [a.3[0].max(b.3[0]), a.3[1].max(b.3[1])],
-                    )
-                },
+                || (None, Moves::none()),
+                |a, b| (first_failure(a.0, b.0), a.1.join(&b.1)),
             );
         if let Some(f) = fail {
+            // Some points are derived, some not: the next evaluation builds afresh.
+            self.slack_used = f64::INFINITY;
             return Err(f);
         }
-        let mut dev = dev;
+        let mut moves = moves;
         for k in 0..self.ghosts.len() {
             let new = self.ghost_point(&self.ghosts[k]);
-            let slot = &mut self.points[n + k];
-            dev = dev.max((new.x - slot.x - reference).norm());
-            *slot = new;
+            moves.add(
+                self.grid.displacement(&self.points[n + k].x, &new.x),
+                reference,
+            );
+            self.points[n + k] = new;
         }
         let d_max = self.points[..n].iter().fold(0.0f64, |m, p| m.max(p.d));
         let new_support = WendlandC2::<D>::support(d_max);
-        let pairs_hold = 2.0 * dev + WendlandC2::<D>::ALPHA * grow.max(0.0) <= self.list_slack;
-        let ghosts_hold = gap
+        let slack_used =
+            self.slack_used + moves.closing() + WendlandC2::<D>::ALPHA * moves.grow.max(0.0);
+        let gap_used = [
+            self.gap_used[0] + moves.gap[0],
+            self.gap_used[1] + moves.gap[1],
+        ];
+        let ghosts_hold = gap_used
             .iter()
             .take(self.planes.len())
             .all(|&change| self.reach - change >= new_support);
-        if pairs_hold && ghosts_hold && new_support <= self.reach {
+        if slack_used <= self.list_slack && ghosts_hold && new_support <= self.reach {
             self.max_support = new_support;
+            self.slack_used = slack_used;
+            self.gap_used = gap_used;
             return Ok(true);
         }
         self.build(parts, materials, domain, t)?;
@@ -428,6 +509,35 @@ mod tests {
         assert!(!kept.refresh(&p2, &materials, &domain, 0.5).unwrap());
         fresh.build(&p2, &materials, &domain, 0.5).unwrap();
         assert_eq!(neighbour_sets(&kept), neighbour_sets(&fresh));
+    }
+
+    /// Kept over many small moves, the lists give the neighbours a fresh build finds
+    /// after each; the moves add up, so refresh rebuilds once their sum could have
+    /// brought an unlisted pair within support, though no single move could.
+    #[test]
+    fn kept_lists_hold_over_many_moves_and_their_sum_forces_a_rebuild() {
+        let (p0, materials, domain) = scene(0.0);
+        let mut kept = Neighbourhood::<3>::default();
+        kept.build(&p0, &materials, &domain, 0.0).unwrap();
+        let mut fresh = Neighbourhood::<3>::default();
+        let (mut keeps, mut builds) = (0, 0);
+        for k in 1..=40 {
+            let t = 0.01 * f64::from(k);
+            let (p, ..) = scene(t);
+            if kept.refresh(&p, &materials, &domain, t).unwrap() {
+                keeps += 1;
+            } else {
+                builds += 1;
+            }
+            fresh.build(&p, &materials, &domain, t).unwrap();
+            assert_eq!(
+                neighbour_sets(&kept),
+                neighbour_sets(&fresh),
+                "after move {k}"
+            );
+        }
+        assert!(keeps > 2 * builds, "{keeps} kept, {builds} built");
+        assert!(builds >= 2, "{keeps} kept, {builds} built");
     }
 
     /// The pair chunks, halos included, update each end of every pair within support
