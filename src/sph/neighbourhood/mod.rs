@@ -1,5 +1,6 @@
 //! Everything one right-hand-side evaluation needs about particles and their
-//! neighbours, rebuilt from the state at each evaluation: a compact view of each point
+//! neighbours, derived from the state at each evaluation (the neighbour lists kept
+//! from an earlier build while they provably hold): a compact view of each point
 //! (real particles first, then wall ghosts) with its derived pressure, sound speed and
 //! size, the cell grid over those points, and, for second-order schemes, the corrected
 //! gradients. Building the views is also where the state guards run.
@@ -32,8 +33,10 @@ use crate::physics::kernel::WendlandC2;
 use crate::physics::riemann::Vertex;
 use points::derive;
 
-/// Extra reach of the neighbour lists and ghosts, as a fraction of the support, so the
-/// lists of a step's first stage still hold at its second.
+/// Extra reach of the neighbour lists and ghosts, as a fraction of the support, so a
+/// build's lists hold over the evaluations that follow it until the particles have
+/// moved this far relative to each other ([`Neighbourhood::refresh`]). A larger skin
+/// means fewer builds and longer lists; it changes no result.
 pub const SKIN: f64 = 0.15;
 
 /// Empty `v` with room for `needed` items and not much more: a buffer grown by doubling
