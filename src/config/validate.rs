@@ -511,7 +511,7 @@ pub fn check(c: &PipelineConfig) -> Result<(), Problem> {
         if !(at.is_finite() && at >= 0.0 && at <= i.t_end) {
             let relative = if i.snapshots_from_contact {
                 format!(
-                    " (the shock reaches the suspension at {shift:.6e} s, so it falls at {at:.6e} s)",
+                    " (the shock reaches the suspension at {shift:.6e} s, so it falls at {at:.6e} s)"
                 )
             } else {
                 String::new()

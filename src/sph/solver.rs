@@ -66,7 +66,8 @@ pub enum Outcome {
     Stopped,
 }
 
-/// Wall-clock seconds spent in each part of the evaluations (for the benchmark; never
+/// Wall-clock seconds spent in each part of the evaluations, and how many of them
+/// built the neighbour lists afresh (for the benchmark and the impact's log; never
 /// part of any result).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {

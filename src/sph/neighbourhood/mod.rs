@@ -295,7 +295,7 @@ impl<const D: usize> Neighbourhood<D> {
             .zip(planes.iter())
             .map(|(o, p)| p.x - o.x)
             .collect();
-        let (fail, moves) = self.points[..n]
+        let (fail, mut moves) = self.points[..n]
             .par_chunks_mut(CHUNK)
             .enumerate()
             .map(|(c, chunk)| {
@@ -328,7 +328,6 @@ impl<const D: usize> Neighbourhood<D> {
             self.slack_used = f64::INFINITY;
             return Err(f);
         }
-        let mut moves = moves;
         for k in 0..self.ghosts.len() {
             let new = self.ghost_point(&self.ghosts[k]);
             moves.add(
