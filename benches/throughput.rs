@@ -9,7 +9,7 @@
 //!
 //! `cargo bench --bench throughput` runs it all; `-- quick` a reduced version;
 //! `-- N` only the 1 M scene (200 k with `quick`) with N steps per row; `-- first` first
-//! order only. The last column fingerprints the state after the timed steps, to check
+//! order only; `-- leapfrog` the one-evaluation integrator in place of SSP-RK2. The last column fingerprints the state after the timed steps, to check
 //! that an optimisation leaves the results bit for bit as they were.
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -155,7 +155,7 @@ impl Row {
     }
 }
 
-fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
+fn measure(sc: &Scene, order: Order, integrator: Integrator, threads: usize, steps: usize) -> Row {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -170,7 +170,7 @@ fn measure(sc: &Scene, order: Order, threads: usize, steps: usize) -> Row {
             sc.materials.clone(),
             sc.domain,
             Box::new(ContactSph::new(config)),
-            Integrator::SspRk2,
+            integrator,
             TimeStepRule::default(),
         )
         .expect("solver");
@@ -234,13 +234,23 @@ fn main() {
     } else {
         &[Order::First, Order::Second]
     };
+    // `leapfrog`: the one-evaluation integrator in place of SSP-RK2.
+    let integrator = if args.iter().any(|a| a == "leapfrog") {
+        Integrator::Leapfrog
+    } else {
+        Integrator::SspRk2
+    };
     let steps: usize = args
         .iter()
         .find_map(|a| a.parse().ok())
         .unwrap_or(if quick { 2 } else { 5 });
     let big = if quick { 200_000 } else { 1_000_000 };
     println!(
-        "# contact SPH, 3D, gold spheres phi = 0.3 in water, {PER_D} particles per D, SSP-RK2"
+        "# contact SPH, 3D, gold spheres phi = 0.3 in water, {PER_D} particles per D, {}",
+        match integrator {
+            Integrator::Leapfrog => "leapfrog",
+            _ => "SSP-RK2",
+        }
     );
     println!(
         "# host threads available: {}",
@@ -264,7 +274,7 @@ fn main() {
     );
     for &order in orders {
         for threads in [1, 2] {
-            let r = measure(&sc, order, threads, steps);
+            let r = measure(&sc, order, integrator, threads, steps);
             println!(
                 "{:>9} {:>6} {:>7} {:>16.3e} {:>12.1}% {:>13.1}% {:>10.1}% {:>10.0} {:>10.0} {:>7}  {}",
                 r.n,
@@ -309,7 +319,7 @@ fn main() {
         let per_d = ((n as f64 / 48.0).cbrt().floor() as usize).clamp(4, PER_D);
         let sc = scene(n, per_d);
         let s = steps * (1_000_000 / n).clamp(1, 20);
-        let r = measure(&sc, Order::First, 2, s);
+        let r = measure(&sc, Order::First, integrator, 2, s);
         println!(
             "{:>9} {:>6} {:>16.3e} {:>14.1} {:>10.0} {:>10.0}",
             r.n,

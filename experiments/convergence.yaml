@@ -2,8 +2,9 @@
 # scheme, the same particles and the same time-step rule (CFL 0.3) for all of them.
 #
 # Lines: contact SPH first order; second order with minmod; second order with van Leer
-# (both with the shock switch); and the baseline, standard SPH with Monaghan artificial
-# viscosity (alpha 1, beta 2). Each case is a file of experiments/validation/ (or the
+# (both with the shock switch); the baseline, standard SPH with Monaghan artificial
+# viscosity (alpha 1, beta 2); and contact SPH first order with the leapfrog, which
+# evaluates the rates once a step where SSP-RK2 (every other line) does twice. Each case is a file of experiments/validation/ (or the
 # default pipeline), swept over particles per D; its charted errors are the analysis'
 # L1 errors against the exact solution and the relative errors of the post-shock state
 # and the shock. The 3D suspension is the default pipeline's scene: its water plateau
@@ -22,8 +23,8 @@
 # artifacts/studies/convergence/: summary.{csv,nc} (every run, with its cost:
 # particles, steps, particle-steps, the impact's wall time), convergence.{csv,nc} (one
 # row per charted point, with the observed order of its line) and
-# convergence_<case>.{png,svg}: error against particle-steps, log-log, one line per
-# scheme. Adding a resolution to a list computes only that resolution. Results and run
+# convergence_<case>.{png,svg}: error against cost (particles times rate
+# evaluations), log-log, one line per scheme. Adding a resolution to a list computes only that resolution. Results and run
 # times: docs/results.md, "Speed against accuracy".
 #
 # The schemes are zipped per case (`zip: *schemes`, a YAML alias of the first case's),
@@ -33,9 +34,10 @@ cases:
     base: validation/water-wall.yaml
     sweep: {geometry.particles_per_diameter: [5, 10, 20, 40, 80]}
     zip: &schemes
-      impact.scheme.kind: [contact, contact, contact, monaghan]
-      impact.scheme.order: [first, second, second, first]
-      impact.scheme.limiter: [minmod, minmod, van_leer, minmod]
+      impact.scheme.kind: [contact, contact, contact, monaghan, contact]
+      impact.scheme.order: [first, second, second, first, first]
+      impact.scheme.limiter: [minmod, minmod, van_leer, minmod, minmod]
+      impact.scheme.integrator: [rk2, rk2, rk2, rk2, leapfrog]
     errors: [l1_error_density, l1_error_velocity, l1_error_pressure, fluid_pressure,
              fluid_shock_speed]
   - name: water-gold
@@ -63,6 +65,7 @@ cases:
       impact.scheme.kind: [contact]
       impact.scheme.order: [first]
       impact.scheme.limiter: [minmod]
+      impact.scheme.integrator: [rk2]
     errors: [fluid_pressure]
     against_finest: [relaxation_length_D_0.1, relaxation_length_D_0.05,
                      relaxation_length_D_0.02, mixture_shock_speed_simulated,
@@ -70,4 +73,5 @@ cases:
                      suspension_metal_pressure_simulated]
 convergence:
   along: geometry.particles_per_diameter
-  labels: [contact 1st order, contact 2nd minmod, contact 2nd van Leer, Monaghan AV]
+  labels: [contact 1st order, contact 2nd minmod, contact 2nd van Leer, Monaghan AV,
+           contact 1st leapfrog]

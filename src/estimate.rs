@@ -6,7 +6,7 @@
 //! machine before starting it, not after. The constants are measurements on the 2-core
 //! development machine (2026-12); each says where it comes from.
 
-use crate::config::{OrderName, Outflow, PipelineConfig, resolve};
+use crate::config::{IntegratorName, OrderName, Outflow, PipelineConfig, resolve};
 use crate::io::schema::PROFILE_VARS;
 use crate::physics::hugoniot::shock_from_reference;
 use crate::physics::mixture::{contact_time, transmitted_shock_at_reference};
@@ -25,6 +25,14 @@ const BYTES_PER_PARTICLE: [f64; 2] = [400.0, 500.0];
 /// fifth within the session; the code before measured 2.1e5 and 3.9e5, 1.6e5 and
 /// 3.0e5 back to back).
 const THROUGHPUT: [[f64; 2]; 2] = [[2.8e5, 5.0e5], [1.8e5, 3.3e5]];
+
+/// The leapfrog's particle-steps per second over SSP-RK2's in the full box (one rate
+/// evaluation a step instead of two; the same benchmark measured 1.46-2.08 at 1 M
+/// particles, the lower end here). A window evaluates afresh every step: 1.
+const LEAPFROG_SPEEDUP: f64 = 1.45;
+
+/// The leapfrog's carried rates, bytes a particle in 3D.
+const CARRIED_BYTES: f64 = 40.0;
 
 /// The signal speed that sets dt, over the fluid's shock speed c + s v0 relative to the
 /// fluid, while the shock is in the pure fluid and once it is in the suspension: the
@@ -152,11 +160,19 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
     } else {
         1.0
     };
+    let leapfrog = i.scheme.integrator == IntegratorName::Leapfrog;
+    let speedup = if leapfrog && g.window.is_none() {
+        LEAPFROG_SPEEDUP
+    } else {
+        1.0
+    };
     let rate = match threads {
         0 | 1 => THROUGHPUT[order][0],
         t => THROUGHPUT[order][1] * t as f64 / 2.0,
     } / i.smoothing.powi(g.dims as i32)
-        / compression;
+        / compression
+        * speedup;
+    let bytes_per_particle = BYTES_PER_PARTICLE[order] + if leapfrog { CARRIED_BYTES } else { 0.0 };
     let n = held;
     // Each snapshot: position, velocity (D each), density, energy; mass and material
     // once; a window's snapshots hold a slot for every particle that was ever in it.
@@ -178,7 +194,7 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
         shape: (nx, ny),
         spacing,
         dims: g.dims,
-        memory: (n * BYTES_PER_PARTICLE[order] + history + series).max(profiles),
+        memory: (n * bytes_per_particle + history + series).max(profiles),
         output,
         // Geometry and relax hold one state each; average its profiles, analysis less.
         outputs: output + 2.0 * (per_snapshot + n * 9.0) + 2.0 * profiles,

@@ -247,13 +247,36 @@ fn impact_output(dir: &Path) -> Vec<u8> {
 /// uninterrupted run's.
 #[test]
 fn killed_run_resumes_from_checkpoint_to_the_same_bytes() {
+    killed_run_resumes(small_pipeline);
+}
+
+/// The same with the leapfrog, whose checkpoints carry the rates its next step starts
+/// from: without them the resumed run's bytes would differ.
+#[test]
+fn killed_leapfrog_run_resumes_from_its_carried_rates_to_the_same_bytes() {
+    killed_run_resumes(|dir| {
+        small_pipeline(dir);
+        let file = dir.join("pipeline.yaml");
+        let text = std::fs::read_to_string(&file).unwrap();
+        assert!(text.contains("    order: first"));
+        let text = text.replace(
+            "    order: first",
+            "    order: first\n    integrator: leapfrog",
+        );
+        std::fs::write(file, text).unwrap();
+    });
+}
+
+/// Kill a run of the pipeline `write` puts in a folder after its impact's second
+/// checkpoint, run it again, and compare its impact output with an uninterrupted run's.
+fn killed_run_resumes(write: fn(&Path)) {
     let whole = tempfile::tempdir().unwrap();
-    small_pipeline(whole.path());
+    write(whole.path());
     let (code, _, err) = mesoshock(whole.path(), &["run"]);
     assert_eq!(code, 0, "{err}");
 
     let dir = tempfile::tempdir().unwrap();
-    small_pipeline(dir.path());
+    write(dir.path());
     let mut child = Command::new(env!("CARGO_BIN_EXE_mesoshock"))
         .arg("run")
         .current_dir(dir.path())

@@ -21,6 +21,7 @@ use mesoshock::sph::domain::{Axis, Domain, Wall};
 use mesoshock::sph::lattice::{Initial, Lattice};
 use mesoshock::sph::particles::{Materials, State};
 use mesoshock::sph::scheme::{Limiter, Order};
+use mesoshock::sph::solver::Integrator;
 use std::f64::consts::PI;
 
 const DX: f64 = 1e-6;
@@ -66,7 +67,8 @@ fn mass_is_exact() {
 
 /// Piston at 500 m/s into water at rest: (1) momentum and energy change by exactly the
 /// impulse and work the walls report (to round-off, see `check_books`), in 1D first
-/// order and in a 3D column (periodic y, z) at first and second order; (2) the work
+/// order and in a 3D column (periodic y, z) at first and second order, and with the
+/// leapfrog at first order in both; (2) the work
 /// the piston did matches P U t with P = rho0 (c0 + s U) U = 1.73 GPa, the exact
 /// Rankine-Hugoniot pressure (physics::hugoniot): the steady shocked state is reached
 /// by the first particle at once (a particle and its mirror image solve to u* = U and
@@ -90,6 +92,19 @@ fn momentum_and_energy_change_equal_wall_impulse_and_work() {
     let ratio = r1.work_low / (p_piston * u * r1.t);
     println!("1D first order: piston work / (P U t) = {ratio:.5}");
     assert!((ratio - 1.0).abs() < 0.02, "work / (P U t) = {ratio}");
+
+    // The leapfrog's books: each step's wall exchange is the mean of the rates it
+    // starts with (carried from the last step) and ends with, as its update is.
+    let r1 = piston_with::<1>(150, 1, first_order(), Integrator::Leapfrog, u, 200);
+    check_books("1D first order, leapfrog", &r1);
+    let ratio = r1.work_low / (p_piston * u * r1.t);
+    println!("1D first order, leapfrog: piston work / (P U t) = {ratio:.5}");
+    assert!(
+        (ratio - 1.0).abs() < 0.02,
+        "leapfrog: work / (P U t) = {ratio}"
+    );
+    let r3 = piston_with::<3>(40, 4, first_order(), Integrator::Leapfrog, u, 200);
+    check_books("3D first order, leapfrog", &r3);
 
     for order in [Order::First, Order::Second] {
         let r3 = piston::<3>(40, 4, contact(order, Limiter::Minmod), u, 200);

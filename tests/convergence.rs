@@ -80,8 +80,8 @@ fn points(csv: &str) -> Vec<Point> {
                 c[2].into(),
                 num(3),
                 num(4),
-                num(6),
                 num(7),
+                num(8),
             )
         })
         .collect()
@@ -128,7 +128,8 @@ fn errors_fall_with_resolution_and_a_new_resolution_computes_only_itself() {
             );
         }
     }
-    // The cost is particles times steps, and grows with the resolution.
+    // The cost is particles times steps (times two rate evaluations a step with
+    // SSP-RK2), and grows with the resolution.
     let summary = std::fs::read_to_string(study.join("summary.csv")).unwrap();
     let header: Vec<&str> = summary.lines().next().unwrap().split(',').collect();
     assert_eq!(header[0], "case");
@@ -137,6 +138,7 @@ fn errors_fall_with_resolution_and_a_new_resolution_computes_only_itself() {
         let c: Vec<&str> = line.split(',').collect();
         let num = |name: &str| c[col(name)].parse::<f64>().unwrap();
         assert_eq!(num("particle_steps"), num("particles") * num("steps"));
+        assert_eq!(num("particle_evaluations"), 2.0 * num("particle_steps"));
     }
     let wall_density: Vec<f64> = rows
         .iter()

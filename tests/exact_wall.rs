@@ -125,10 +125,11 @@ fn wall_pressure_with(
 /// The scheme options on the same 1D wall impact: second order with minmod, with and
 /// without the shock switch, van Leer with the switch, the Euler/Pade integrator, and
 /// gold at second order with the switch, each within 1 % (the Hugoniot does not
-/// depend on the scheme).
+/// depend on the scheme); the leapfrog (one evaluation a step) at first order, water
+/// and gold, within about three times its measured error.
 #[test]
 fn wall_reflection_holds_for_scheme_options() {
-    use Integrator::{EulerPade, SspRk2};
+    use Integrator::{EulerPade, Leapfrog, SspRk2};
     let (first, second, minmod) = (Order::First, Order::Second, Limiter::Minmod);
     let options = [
         (
@@ -137,6 +138,7 @@ fn wall_reflection_holds_for_scheme_options() {
             second,
             false,
             SspRk2,
+            0.01,
         ),
         (
             "water second/switch",
@@ -144,6 +146,7 @@ fn wall_reflection_holds_for_scheme_options() {
             second,
             true,
             SspRk2,
+            0.01,
         ),
         (
             "water second/van Leer+switch",
@@ -151,6 +154,7 @@ fn wall_reflection_holds_for_scheme_options() {
             second,
             true,
             SspRk2,
+            0.01,
         ),
         (
             "water first/Euler-Pade",
@@ -158,10 +162,34 @@ fn wall_reflection_holds_for_scheme_options() {
             first,
             false,
             EulerPade,
+            0.01,
         ),
-        ("gold second/switch", Material::gold(), second, true, SspRk2),
+        (
+            "gold second/switch",
+            Material::gold(),
+            second,
+            true,
+            SspRk2,
+            0.01,
+        ),
+        (
+            "water first/leapfrog",
+            Material::water(),
+            first,
+            false,
+            Leapfrog,
+            4e-3,
+        ),
+        (
+            "gold first/leapfrog",
+            Material::gold(),
+            first,
+            false,
+            Leapfrog,
+            6e-3,
+        ),
     ];
-    for (name, material, order, switch, integrator) in options {
+    for (name, material, order, switch, integrator, tolerance) in options {
         let (exact, _) = wall_reflection(&material, 2000.0).unwrap();
         let limiter = if name.contains("van Leer") {
             Limiter::VanLeer
@@ -169,8 +197,10 @@ fn wall_reflection_holds_for_scheme_options() {
             minmod
         };
         let p = wall_pressure_with(material, order, limiter, switch, integrator);
-        // Measured: +0.92 %, +0.62 %, +0.69 %, -0.73 %, +0.11 %.
-        assert_close(&format!("{name}: P"), p, exact.p, 0.01);
+        println!("{name}: P {:+.3} %", 100.0 * (p / exact.p - 1.0));
+        // Measured: +0.92 %, +0.62 %, +0.69 %, -0.73 %, +0.11 %; the leapfrog +0.12 %
+        // (water) and +0.20 % (gold).
+        assert_close(&format!("{name}: P"), p, exact.p, tolerance);
     }
 }
 

@@ -211,6 +211,8 @@ fn wall_crossing(integrator: Integrator) -> (PhysicsError, State<3>, f64) {
     let v = Vector::<3>::new(-1e5, 0.0, 0.0);
     state.particles.v[i] = v;
     state.particles.e_tot[i] = e + 0.5 * v.norm_squared();
+    // The state changed between steps: the leapfrog's carried rates no longer hold.
+    solver.discard_carried();
     let err = failing_step(&mut solver, &mut state);
     (err, state, t)
 }
@@ -225,8 +227,8 @@ fn check_crossing(err: &PhysicsError, state: &State<3>, t: f64, integrator: Inte
     match integrator {
         // Euler/Pade leaves the state where the guard caught it.
         Integrator::EulerPade => assert_eq!(x.to_bits(), state.particles.x[5][0].to_bits()),
-        // SSP-RK2 puts the state back to the start of the failed step.
-        Integrator::SspRk2 => {
+        // SSP-RK2 (and the leapfrog) put the state back to the start of the failed step.
+        Integrator::SspRk2 | Integrator::Leapfrog => {
             assert_eq!(state.particles.x[5][0], 0.5 * DX);
             assert_eq!(state.t.to_bits(), t.to_bits());
         }
@@ -257,6 +259,24 @@ fn particle_crossing_a_wall_in_one_step_is_caught() {
 fn particle_crossing_a_wall_in_the_rk2_stage_reports_the_step_start_time() {
     let (err, state, t) = wall_crossing(Integrator::SspRk2);
     check_crossing(&err, &state, t, Integrator::SspRk2);
+}
+
+/// The same kick under the leapfrog: its drift adds a dt^2 / 2 to every move, far
+/// from small around the kicked particle, and its one evaluation fails on a kernel
+/// support grown past half the cross-section before it sees the crossing; whatever
+/// fails, the error names the step and its start time, and the state is put back to
+/// that time.
+#[test]
+fn a_failed_leapfrog_step_reports_its_start_time_and_puts_the_state_back() {
+    let (err, state, t) = wall_crossing(Integrator::Leapfrog);
+    assert!(
+        matches!(err.failure, Failure::Neighbours(_)),
+        "{:?}",
+        err.failure
+    );
+    assert_eq!((err.step, err.time.to_bits()), (HEALTHY + 1, t.to_bits()));
+    assert_eq!(state.particles.x[5][0], 0.5 * DX);
+    assert_eq!(state.t.to_bits(), t.to_bits());
 }
 
 /// Water particle 1000 compressed to 2.3 rho0, past the linear Hugoniot's singularity

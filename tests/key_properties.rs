@@ -31,8 +31,8 @@ const FILES: [&str; 4] = [
 /// Every field of every stage's section that the perturbation must reach in one of
 /// [`FILES`] (sequence elements as `[]`). Not here: geometry.fluid and geometry.metal
 /// (another material is another scene: `key_ignores_order_spelling_and_run_options`
-/// checks that every key changes), impact.scheme's kind and Monaghan options
-/// (`scheme_options_key_impact_only_and_defaults_key_as_absent`), and
+/// checks that every key changes), impact.scheme's kind, Monaghan options and
+/// integrator (`scheme_options_key_impact_only_and_defaults_key_as_absent`), and
 /// impact.checkpoint_interval, a run option that changes no key.
 const FIELDS: &[&str] = &[
     "geometry.dims",
@@ -297,10 +297,11 @@ fn key_ignores_order_spelling_and_run_options() {
     assert!(k.iter().zip(&base).all(|(a, b)| a != b));
 }
 
-/// The scheme kind and the Monaghan options: written at their defaults (contact, alpha
-/// 1, beta 2, form volume) they key as absent, so files written before the baseline
-/// keep their keys; kind monaghan, and each option under it, changes the impact key
-/// (and those below) but neither geometry's nor relax's.
+/// The scheme kind, the Monaghan options and the integrator: written at their defaults
+/// (contact, alpha 1, beta 2, form volume, rk2) they key as absent, so files written
+/// before them keep their keys; kind monaghan, each option under it, and the leapfrog
+/// change the impact key (and those below) but neither geometry's nor relax's (the
+/// relaxation always integrates with SSP-RK2).
 #[test]
 fn scheme_options_key_impact_only_and_defaults_key_as_absent() {
     let (text, _) = default_value();
@@ -308,8 +309,17 @@ fn scheme_options_key_impact_only_and_defaults_key_as_absent() {
     let base = parse(&text);
     let with =
         |extra: &str| text.replace("    order: first", &format!("    order: first\n{extra}"));
-    let spelled = with("    kind: contact\n    alpha: 1\n    beta: 2.0\n    form: volume");
+    let spelled = with(
+        "    kind: contact\n    alpha: 1\n    beta: 2.0\n    form: volume\n    integrator: rk2",
+    );
     assert_eq!(parse(&spelled), base);
+    let leapfrog = parse(&with("    integrator: leapfrog"));
+    assert_eq!(
+        leapfrog[..2],
+        base[..2],
+        "the integrator changed geometry or relax"
+    );
+    assert!(leapfrog[2..].iter().zip(&base[2..]).all(|(a, b)| a != b));
     let monaghan = parse(&with("    kind: monaghan"));
     assert_eq!(
         monaghan[..2],

@@ -75,6 +75,72 @@ fn resumed_solver_repeats_uninterrupted_run_bit_for_bit() {
     }
 }
 
+/// The leapfrog carries its end-of-step rates into the next step, so its checkpoint is
+/// the state and those rates: 30 steps are bit-identical on one and two threads, take
+/// one evaluation a step (31 for 30), and a new solver started after 15 steps from the
+/// state and the rates read back from their checkpoint columns repeats the next 15 to
+/// the last bit; started from the state alone (a fresh first evaluation) it does not.
+#[test]
+fn leapfrog_identical_on_threads_and_resumed_from_its_carried_rates() {
+    use mesoshock::sph::solver::{Carried, Integrator};
+    let leapfrog = || {
+        let mut s = scene_solver(contact(Order::First, Limiter::Minmod));
+        s.integrator = Integrator::Leapfrog;
+        s
+    };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut solver = leapfrog();
+            let mut state = scene();
+            let reports: Vec<_> = (0..30)
+                .map(|_| solver.step(&mut state, f64::INFINITY).unwrap())
+                .collect();
+            assert_eq!(solver.timings.evaluations, 31, "evaluations for 30 steps");
+            (state, reports)
+        })
+    };
+    let (a, ra) = run(1);
+    let (b, rb) = run(2);
+    assert_same_reports(&ra, &rb, "leapfrog");
+    assert_same_bits(&a, &b, "leapfrog");
+
+    let mut uninterrupted = leapfrog();
+    let mut state = scene();
+    for _ in 0..15 {
+        uninterrupted.step(&mut state, f64::INFINITY).unwrap();
+    }
+    let checkpoint = state.clone();
+    let (rates, summary) = uninterrupted.carried().unwrap().to_columns();
+    for _ in 0..15 {
+        uninterrupted.step(&mut state, f64::INFINITY).unwrap();
+    }
+    let n = checkpoint.particles.len();
+    let mut resumed = leapfrog();
+    resumed.carry(Carried::from_columns(n, &rates, &summary).unwrap());
+    let mut again = checkpoint.clone();
+    for _ in 0..15 {
+        resumed.step(&mut again, f64::INFINITY).unwrap();
+    }
+    assert_eq!(state.t.to_bits(), again.t.to_bits(), "leapfrog t");
+    assert_same_bits(&state, &again, "leapfrog resumed");
+
+    let mut fresh = leapfrog();
+    let mut other = checkpoint;
+    for _ in 0..15 {
+        fresh.step(&mut other, f64::INFINITY).unwrap();
+    }
+    let same = (0..n).all(|i| other.particles.v[i] == state.particles.v[i]);
+    assert!(
+        !same,
+        "a fresh evaluation at the checkpoint should change the bits"
+    );
+    assert!(Carried::<3>::from_columns(n + 1, &rates, &summary).is_none());
+}
+
 /// The pair loops' AVX2 twins (src/sph/wide.rs) give the portable loops' bits: 30
 /// steps with the wide path forbidden, then allowed, identical state and reports at
 /// first and second order. (Other tests of this binary may run meanwhile on either

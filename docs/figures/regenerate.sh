@@ -29,3 +29,10 @@ done
 "$bin" figures experiments/window-resolution.yaml --artifacts "$cache" --out "$tmp/study" \
     >/dev/null || test -f "$tmp/study/studies/window-resolution/relaxation_length.png"
 cp "$tmp/study/studies/window-resolution/relaxation_length.png" "$here/window-resolution.png"
+
+# Speed against accuracy: water onto gold, error against cost, one line per scheme (the
+# lines whose runs CACHE holds; the study exits 1 naming the others, the chart is taken
+# all the same).
+"$bin" figures experiments/convergence.yaml --artifacts "$cache" --out "$tmp/conv" \
+    >/dev/null || test -f "$tmp/conv/studies/convergence/convergence_water-gold.png"
+cp "$tmp/conv/studies/convergence/convergence_water-gold.png" "$here/convergence_water-gold.png"

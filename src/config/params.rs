@@ -346,6 +346,24 @@ impl EnergySplitName {
     }
 }
 
+/// The time integrator by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorName {
+    /// SSP-RK2 (Heun): two rate evaluations a step.
+    #[default]
+    Rk2,
+    /// The kick-drift-kick leapfrog: one rate evaluation a step, its end-of-step rates
+    /// starting the next.
+    Leapfrog,
+}
+
+impl IntegratorName {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
 /// Scheme options. The scheme kind and the Monaghan options are left out of the
 /// serialised form while they hold their defaults, so the keys of files written before
 /// the baseline existed are what they were (and `alpha: 1` keys as no alpha at all).
@@ -377,6 +395,10 @@ pub struct SchemeParams {
     /// Volume or mass weighting of the pair terms (Monaghan only).
     #[serde(default, skip_serializing_if = "MonaghanFormName::is_default")]
     pub form: MonaghanFormName,
+    /// The time integrator (either scheme); left out of the serialised form at its
+    /// default, so older files keep their keys.
+    #[serde(default, skip_serializing_if = "IntegratorName::is_default")]
+    pub integrator: IntegratorName,
 }
 
 impl Default for SchemeParams {
@@ -390,6 +412,7 @@ impl Default for SchemeParams {
             alpha: alpha(),
             beta: beta(),
             form: MonaghanFormName::Volume,
+            integrator: IntegratorName::Rk2,
         }
     }
 }

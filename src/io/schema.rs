@@ -97,6 +97,21 @@ pub const WINDOW_IDENTITY: VarSpec<'static> = VarSpec {
     long_name: "identity of each particle in the window: its index on the particle axis of the impact output",
 };
 
+/// The rates a leapfrog step ended with, which start the next (impact checkpoints
+/// only), one row per particle.
+pub const CARRIED_RATES: VarSpec<'static> = VarSpec {
+    name: "carried_rates",
+    units: "mixed (see long_name)",
+    long_name: "per particle, the leapfrog's rates at the end of the last step: drho/dt (kg m-D s-1), dv/dt (m s-2, one per axis), dE/dt (W kg-1)",
+};
+
+/// The time scales and wall exchange of [`CARRIED_RATES`].
+pub const CARRIED_SUMMARY: VarSpec<'static> = VarSpec {
+    name: "carried_summary",
+    units: "mixed (see long_name)",
+    long_name: "of the carried rates: signal, pair and density time scales (s), each with its particle (-1 for none), then each wall's force (N per m^(3-D), one per axis) and power (W per m^(3-D))",
+};
+
 /// Times of the time-series records.
 pub const SERIES_TIME: VarSpec<'static> = VarSpec {
     name: "series_time",

@@ -1,8 +1,10 @@
-//! Time integration: SSP-RK2 (Heun, the default) or forward Euler with the Pade
-//! density update rho_new = rho (2 - eps) / (2 + eps), eps = -dt (drho/dt) / rho
-//! (docs/method.md, "Time integration"). The solver owns the scratch (neighbourhood,
-//! rates, the saved stage state); the caller owns the [`State`], which is all a
-//! checkpoint needs, so a resumed run repeats an uninterrupted one bit for bit.
+//! Time integration: SSP-RK2 (Heun, the default), the kick-drift-kick leapfrog with
+//! one rate evaluation a step, or forward Euler with the Pade density update
+//! rho_new = rho (2 - eps) / (2 + eps), eps = -dt (drho/dt) / rho (docs/method.md,
+//! "Time integration"). The solver owns the scratch (neighbourhood, rates, the saved
+//! stage state); the caller owns the [`State`], which with the leapfrog's carried
+//! rates ([`Solver::carried`]) is all a checkpoint needs, so a resumed run repeats an
+//! uninterrupted one bit for bit.
 
 use std::ops::ControlFlow;
 use std::time::Instant;
@@ -12,7 +14,7 @@ use super::guard::{Failure, ParticleFailure, PhysicsError};
 use super::neighbourhood::{Neighbourhood, Smoothing, check_state};
 use super::particles::{Materials, State};
 use super::scheme::{Rate, RateSummary, Scheme, WallExchange};
-use super::timestep::{Choice, TimeStepRule};
+use super::timestep::{Choice, Limit, TimeScales, TimeStepRule};
 use super::{CHUNK, Vector};
 use rayon::prelude::*;
 
@@ -24,6 +26,22 @@ pub enum Integrator {
     SspRk2,
     /// Forward Euler on v and E with the Pade density update: one evaluation per step.
     EulerPade,
+    /// Kick-drift-kick leapfrog: one evaluation per step. The step moves x by
+    /// v dt + a dt^2 / 2, evaluates the rates there with v, rho and E predicted by
+    /// Euler, and corrects v, rho and E with the mean of the two rates (Heun's update,
+    /// with the second evaluation where the step ends); those rates start the next
+    /// step instead of a fresh evaluation. Second order, as SSP-RK2.
+    Leapfrog,
+}
+
+/// The rates a leapfrog step ends with, which start the next step: evaluated where
+/// the step's positions end, with its predicted velocity, density and energy.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Carried<const D: usize> {
+    /// One per particle.
+    pub rates: Vec<Rate<D>>,
+    /// Their time scales and wall exchange.
+    pub summary: RateSummary<D>,
 }
 
 /// What one step did.
@@ -85,6 +103,80 @@ pub struct Timings {
     pub list_builds: u64,
 }
 
+impl<const D: usize> Carried<D> {
+    /// Values a row per particle: drho/dt, dv/dt (one per axis), dE/dt.
+    pub const RATE_COLS: usize = D + 2;
+    /// Values of the summary: each time scale and its particle (-1 for none), then
+    /// each wall's force (one per axis) and power.
+    pub const SUMMARY_LEN: usize = 6 + 2 * (D + 1);
+
+    /// As two flat columns (rates row by row, then the summary), for a checkpoint.
+    pub fn to_columns(&self) -> (Vec<f64>, Vec<f64>) {
+        let mut rates = Vec::with_capacity(self.rates.len() * Self::RATE_COLS);
+        for r in &self.rates {
+            rates.push(r.drho);
+            rates.extend(r.dv.iter());
+            rates.push(r.de);
+        }
+        let t = &self.summary.scales;
+        let mut summary = Vec::with_capacity(Self::SUMMARY_LEN);
+        for l in [t.signal, t.pair, t.density] {
+            let particle = if l.particle == usize::MAX {
+                -1.0
+            } else {
+                l.particle as f64
+            };
+            summary.extend([l.dt, particle]);
+        }
+        for k in 0..2 {
+            summary.extend(self.summary.walls.force[k].iter());
+            summary.push(self.summary.walls.power[k]);
+        }
+        (rates, summary)
+    }
+
+    /// Read back from [`Carried::to_columns`]'s columns for `n` particles; None when
+    /// their lengths do not fit.
+    pub fn from_columns(n: usize, rates: &[f64], summary: &[f64]) -> Option<Self> {
+        if rates.len() != n * Self::RATE_COLS || summary.len() != Self::SUMMARY_LEN {
+            return None;
+        }
+        let rates = rates
+            .chunks_exact(Self::RATE_COLS)
+            .map(|r| Rate {
+                drho: r[0],
+                dv: Vector::from_fn(|k, _| r[1 + k]),
+                de: r[D + 1],
+            })
+            .collect();
+        let limit = |k: usize| Limit {
+            dt: summary[2 * k],
+            particle: if summary[2 * k + 1] < 0.0 {
+                usize::MAX
+            } else {
+                summary[2 * k + 1] as usize
+            },
+        };
+        let mut walls = WallExchange::default();
+        for k in 0..2 {
+            let at = 6 + k * (D + 1);
+            walls.force[k] = Vector::from_fn(|a, _| summary[at + a]);
+            walls.power[k] = summary[at + D];
+        }
+        Some(Self {
+            rates,
+            summary: RateSummary {
+                scales: TimeScales {
+                    signal: limit(0),
+                    pair: limit(1),
+                    density: limit(2),
+                },
+                walls,
+            },
+        })
+    }
+}
+
 /// Saved stage-start state (RK2).
 #[derive(Debug, Default)]
 struct Saved<const D: usize> {
@@ -109,6 +201,9 @@ pub struct Solver<const D: usize> {
     hood: Neighbourhood<D>,
     rates: Vec<Rate<D>>,
     saved: Saved<D>,
+    carried: Option<Carried<D>>,
+    /// A rate buffer kept for the leapfrog's next end-of-step rates.
+    spare: Vec<Rate<D>>,
     /// Where the time went.
     pub timings: Timings,
 }
@@ -135,6 +230,8 @@ impl<const D: usize> Solver<D> {
             hood: Neighbourhood::default(),
             rates: Vec::new(),
             saved: Saved::default(),
+            carried: None,
+            spare: Vec::new(),
             timings: Timings::default(),
         })
     }
@@ -202,15 +299,22 @@ impl<const D: usize> Solver<D> {
     }
 
     /// Take one step, never past `t_limit` (s). Landing on it sets t exactly. When the
-    /// step fails, the error names the step and its start time; with SSP-RK2 the state
-    /// is put back as it was at that time, with Euler/Pade it holds the failed update.
+    /// step fails, the error names the step and its start time; with SSP-RK2 and the
+    /// leapfrog the state is put back as it was at that time, with Euler/Pade it holds
+    /// the failed update.
     pub fn step(
         &mut self,
         state: &mut State<D>,
         t_limit: f64,
     ) -> Result<StepReport<D>, PhysicsError> {
         let t0 = state.t;
-        let s0 = self.evaluate(state, t0)?;
+        let s0 = match self.take_carried(state) {
+            Some(c) => {
+                self.spare = std::mem::replace(&mut self.rates, c.rates);
+                c.summary
+            }
+            None => self.evaluate(state, t0)?,
+        };
         let mut choice = self.rule.choose(&s0.scales);
         let floor = self.rule.floor(&s0.scales);
         if choice.dt < floor {
@@ -235,6 +339,34 @@ impl<const D: usize> Solver<D> {
                 for k in 0..2 {
                     walls.force[k] = s0.walls.force[k] * dt;
                     walls.power[k] = s0.walls.power[k] * dt;
+                }
+            }
+            Integrator::Leapfrog => {
+                self.save(state);
+                // The step's start rates stand aside; the end's go into the spare buffer.
+                let start_rates =
+                    std::mem::replace(&mut self.rates, std::mem::take(&mut self.spare));
+                leapfrog_predict(state, &start_rates, dt);
+                let end = State {
+                    particles: std::mem::take(&mut state.particles),
+                    t: t0 + dt,
+                    step: state.step,
+                };
+                let s1 = self.evaluate(&end, t0 + dt);
+                state.particles = end.particles;
+                let s1 = s1.map_err(|mut e| {
+                    e.time = t0;
+                    self.restore(state);
+                    e
+                })?;
+                self.trapezoid_correct(state, &start_rates, dt);
+                self.carried = Some(Carried {
+                    rates: std::mem::replace(&mut self.rates, start_rates),
+                    summary: s1,
+                });
+                for k in 0..2 {
+                    walls.force[k] = (s0.walls.force[k] + s1.walls.force[k]) * (0.5 * dt);
+                    walls.power[k] = (s0.walls.power[k] + s1.walls.power[k]) * (0.5 * dt);
                 }
             }
             Integrator::SspRk2 => {
@@ -266,9 +398,10 @@ impl<const D: usize> Solver<D> {
         if let Err(f) = check_state(&state.particles, &self.materials, &self.domain, state.t) {
             let mut e = self.locate(state, f);
             e.time = t0;
-            if self.integrator == Integrator::SspRk2 {
+            if self.integrator != Integrator::EulerPade {
                 self.restore(state);
                 state.t = t0;
+                self.carried = None;
             }
             return Err(e);
         }
@@ -299,6 +432,32 @@ impl<const D: usize> Solver<D> {
         Ok(Outcome::Reached)
     }
 
+    /// The rates the last leapfrog step ended with, which start the next one (for a
+    /// checkpoint: a run resumed with them repeats the uninterrupted one).
+    pub fn carried(&self) -> Option<&Carried<D>> {
+        self.carried.as_ref()
+    }
+
+    /// Start the next leapfrog step from `carried` (read back from a checkpoint).
+    pub fn carry(&mut self, carried: Carried<D>) {
+        self.carried = Some(carried);
+    }
+
+    /// Start the next step from a fresh evaluation: for a caller that changed the
+    /// state or the walls since the last step (a window's boundaries), whose carried
+    /// rates no longer describe what the step starts from.
+    pub fn discard_carried(&mut self) {
+        self.carried = None;
+    }
+
+    /// The carried rates, if they are for `state`'s particles (a caller that changed
+    /// their number has, and must have, discarded them as well).
+    fn take_carried(&mut self, state: &State<D>) -> Option<Carried<D>> {
+        let c = self.carried.take()?;
+        (self.integrator == Integrator::Leapfrog && c.rates.len() == state.particles.len())
+            .then_some(c)
+    }
+
     fn save(&mut self, state: &State<D>) {
         let p = &state.particles;
         self.saved.x.clone_from(&p.x);
@@ -313,6 +472,19 @@ impl<const D: usize> Solver<D> {
         p.v.clone_from(&self.saved.v);
         p.rho.clone_from(&self.saved.rho);
         p.e_tot.clone_from(&self.saved.e_tot);
+    }
+
+    /// v, rho and E = y0 + dt (f(y0) + f(y1)) / 2, with y0 saved, f(y0) in `start` and
+    /// f(y1) in the rate buffer; x stays where the drift put it.
+    fn trapezoid_correct(&self, state: &mut State<D>, start: &[Rate<D>], dt: f64) {
+        let (s, rates) = (&self.saved, &self.rates);
+        let half = 0.5 * dt;
+        update_each(state, |i, _, v, rho, e| {
+            let (r0, r1) = (&start[i], &rates[i]);
+            *v = s.v[i] + (r0.dv + r1.dv) * half;
+            *rho = s.rho[i] + (r0.drho + r1.drho) * half;
+            *e = s.e_tot[i] + (r0.de + r1.de) * half;
+        });
     }
 
     /// y = (y0 + y1 + dt f(y1)) / 2, with y1 in `state` and f(y1) in the rate buffer.
@@ -347,6 +519,11 @@ impl<const D: usize> Solver<D> {
             "rates",
             self.rates.capacity() * std::mem::size_of::<Rate<D>>(),
         ));
+        let carried = self.carried.as_ref().map_or(0, |c| c.rates.capacity());
+        parts.push((
+            "carried rates",
+            (carried + self.spare.capacity()) * std::mem::size_of::<Rate<D>>(),
+        ));
         parts.push((
             "saved stage",
             (s.x.capacity() + s.v.capacity()) * std::mem::size_of::<Vector<D>>()
@@ -379,6 +556,19 @@ fn euler<const D: usize>(state: &mut State<D>, rates: &[Rate<D>], dt: f64) {
     update_each(state, |i, x, v, rho, e| {
         let r = &rates[i];
         *x += *v * dt;
+        *v += r.dv * dt;
+        *rho += r.drho * dt;
+        *e += r.de * dt;
+    });
+}
+
+/// The leapfrog's drift and prediction: x += v dt + a dt^2 / 2, and v, rho, E by
+/// forward Euler.
+fn leapfrog_predict<const D: usize>(state: &mut State<D>, rates: &[Rate<D>], dt: f64) {
+    let half_dt2 = 0.5 * dt * dt;
+    update_each(state, |i, x, v, rho, e| {
+        let r = &rates[i];
+        *x += *v * dt + r.dv * half_dt2;
         *v += r.dv * dt;
         *rho += r.drho * dt;
         *e += r.de * dt;

@@ -21,8 +21,8 @@ use super::series::SeriesRecorder;
 use super::window::{self, WINDOW_COLS, Window, over_everyone};
 use super::{as_pairs, output_attributes, scene};
 use crate::config::{
-    EnergySplitName, ImpactParams, LimiterName, MonaghanFormName, OrderName, Outflow,
-    PipelineConfig, SchemeKind,
+    EnergySplitName, ImpactParams, IntegratorName, LimiterName, MonaghanFormName, OrderName,
+    Outflow, PipelineConfig, SchemeKind,
 };
 use crate::engine::stage::{Breakdown, Stage, StageContext, StageError};
 use crate::engine::work::{self, Verdict};
@@ -38,7 +38,7 @@ use crate::sph::scheme::{
     ContactConfig, ContactSph, EnergySplit, Limiter, MonaghanConfig, MonaghanForm, MonaghanSph,
     Order, Scheme,
 };
-use crate::sph::solver::{Integrator, Observer, Outcome, Solver, StepReport};
+use crate::sph::solver::{Carried, Integrator, Observer, Outcome, Solver, StepReport};
 use crate::sph::timestep::TimeStepRule;
 use std::fs;
 use std::ops::ControlFlow;
@@ -72,6 +72,9 @@ struct Recorder<'a, const D: usize> {
     crossed: Option<Breakdown>,
     /// The window's edges and books, for a window scene.
     window: Option<Window<D>>,
+    /// The leapfrog's carried rates as columns ([`Carried::to_columns`]), set before a
+    /// step that writes a checkpoint.
+    carried: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 fn checkpoint_paths(work: &Path, step: u64) -> (PathBuf, PathBuf) {
@@ -110,13 +113,33 @@ impl<const D: usize> Recorder<'_, D> {
         tables
     }
 
-    /// The tables of a checkpoint: [`Self::tables`] and the window's identities.
+    /// The tables of a checkpoint: [`Self::tables`], the window's identities and the
+    /// leapfrog's carried rates.
     fn checkpoint_tables(&self) -> Vec<Table<'_>> {
         let mut tables = self.tables();
         if let Some(w) = &self.window {
             tables.push(identities(&w.ids));
         }
+        if let Some((rates, summary)) = &self.carried {
+            tables.push(Table {
+                spec: schema::CARRIED_RATES,
+                row_dim: "carried_particle",
+                col_dim: ("carried_rate", Carried::<D>::RATE_COLS),
+                data: rates,
+            });
+            tables.push(Table {
+                spec: schema::CARRIED_SUMMARY,
+                row_dim: "carried_summary_row",
+                col_dim: ("carried_summary_value", Carried::<D>::SUMMARY_LEN),
+                data: summary,
+            });
+        }
         tables
+    }
+
+    /// Whether the step that ends at `t` writes a checkpoint.
+    fn checkpoint_due(&self, t: f64) -> bool {
+        t >= self.last_checkpoint + self.interval
     }
 
     fn checkpoint(&self, state: &State<D>) -> Result<(), String> {
@@ -251,7 +274,7 @@ impl<const D: usize> Observer<D> for Recorder<'_, D> {
                 state.step
             )
         });
-        if state.t >= self.last_checkpoint + self.interval {
+        if self.checkpoint_due(state.t) {
             if let Err(e) = self.checkpoint(state) {
                 self.error = Some(e);
                 return ControlFlow::Break(());
@@ -262,12 +285,25 @@ impl<const D: usize> Observer<D> for Recorder<'_, D> {
     }
 }
 
-/// What a checkpoint holds: the state, the history and time-series rows, and a
-/// window's rows and particle identities (empty for the full box).
-type Checkpoint<const D: usize> = (State<D>, Vec<f64>, Vec<f64>, Option<(Vec<f64>, Vec<f64>)>);
+/// What a checkpoint holds: the state, the history and time-series rows, a window's
+/// rows and particle identities (None for the full box), and the leapfrog's carried
+/// rates (None for the other integrators).
+struct Checkpoint<const D: usize> {
+    state: State<D>,
+    history: Vec<f64>,
+    series: Vec<f64>,
+    window: Option<(Vec<f64>, Vec<f64>)>,
+    carried: Option<Carried<D>>,
+}
 
-/// The newest checkpoint in `work` whose checksum holds.
-fn newest_checkpoint<const D: usize>(work: &Path, window: bool) -> Option<Checkpoint<D>> {
+/// The newest checkpoint in `work` whose checksum holds and which has what the run
+/// needs: a window's rows for a window, the carried rates for the leapfrog (without
+/// them its next step would differ from the uninterrupted run's).
+fn newest_checkpoint<const D: usize>(
+    work: &Path,
+    window: bool,
+    leapfrog: bool,
+) -> Option<Checkpoint<D>> {
     let mut steps: Vec<u64> = fs::read_dir(work)
         .ok()?
         .filter_map(|e| {
@@ -295,7 +331,24 @@ fn newest_checkpoint<const D: usize>(work: &Path, window: bool) -> Option<Checkp
         } else {
             None
         };
-        Some((state, history, series, window))
+        let carried = if leapfrog {
+            let rates = read_column(&nc, schema::CARRIED_RATES.name).ok()?;
+            let summary = read_column(&nc, schema::CARRIED_SUMMARY.name).ok()?;
+            Some(Carried::from_columns(
+                state.particles.len(),
+                &rates,
+                &summary,
+            )?)
+        } else {
+            None
+        };
+        Some(Checkpoint {
+            state,
+            history,
+            series,
+            window,
+            carried,
+        })
     })
 }
 
@@ -309,15 +362,24 @@ fn advance<const D: usize>(
     recorder: &mut Recorder<'_, D>,
 ) -> Result<Result<Outcome, PhysicsError>, String> {
     while state.t < target {
-        if let Some(w) = recorder.window.as_mut()
-            && w.prepare(state, &mut solver.domain)?
-        {
-            recorder.order = x_order(state);
+        if let Some(w) = recorder.window.as_mut() {
+            if w.prepare(state, &mut solver.domain)? {
+                recorder.order = x_order(state);
+            }
+            // The window moves its boundaries between steps (the piston's velocity,
+            // the buffer's held state) nearly every step: rates carried across that
+            // change put a 2 D column's pressure 1.2-2.5 % low (docs/method.md), so a
+            // leapfrog step in a window starts from a fresh evaluation.
+            solver.discard_carried();
         }
         let report = match solver.step(state, target) {
             Ok(r) => r,
             Err(e) => return Ok(Err(e)),
         };
+        recorder.carried = solver
+            .carried()
+            .filter(|_| recorder.checkpoint_due(state.t))
+            .map(Carried::to_columns);
         if let Some(w) = recorder.window.as_mut() {
             w.stepped(state, report.dt);
         }
@@ -381,31 +443,35 @@ impl ImpactStage {
             )?),
             false => None,
         };
-        let (mut state, history, series) = match newest_checkpoint::<D>(work, window.is_some()) {
-            Some((s, h, series, rows)) => {
-                note!(
-                    "impact: resuming from the checkpoint at step {} (t = {:e} s)",
-                    s.step,
-                    s.t
-                );
-                if let (Some(w), Some((rows, ids))) = (window.as_mut(), rows) {
-                    w.resume(rows, ids)?;
-                }
-                (s, h, series)
-            }
-            None => {
-                let mut s: State<D> = read_state(&ctx.inputs[0])?;
-                match window.as_mut() {
-                    Some(w) => s = w.start(s)?,
-                    None => {
-                        let mut dv = Vector::<D>::zeros();
-                        dv[0] = -p.v0;
-                        s.particles.boost(dv);
+        let leapfrog = p.scheme.integrator == IntegratorName::Leapfrog;
+        let mut carried = None;
+        let (mut state, history, series) =
+            match newest_checkpoint::<D>(work, window.is_some(), leapfrog) {
+                Some(c) => {
+                    note!(
+                        "impact: resuming from the checkpoint at step {} (t = {:e} s)",
+                        c.state.step,
+                        c.state.t
+                    );
+                    if let (Some(w), Some((rows, ids))) = (window.as_mut(), c.window) {
+                        w.resume(rows, ids)?;
                     }
+                    carried = c.carried;
+                    (c.state, c.history, c.series)
                 }
-                (s, Vec::new(), Vec::new())
-            }
-        };
+                None => {
+                    let mut s: State<D> = read_state(&ctx.inputs[0])?;
+                    match window.as_mut() {
+                        Some(w) => s = w.start(s)?,
+                        None => {
+                            let mut dv = Vector::<D>::zeros();
+                            dv[0] = -p.v0;
+                            s.particles.boost(dv);
+                        }
+                    }
+                    (s, Vec::new(), Vec::new())
+                }
+            };
         let start = match &window {
             Some(w) => w.start_time()?,
             None => 0.0,
@@ -425,13 +491,19 @@ impl ImpactStage {
             materials.clone(),
             scene::domain::<D>(&self.config, -p.v0),
             self.scheme::<D>(),
-            Integrator::SspRk2,
+            match p.scheme.integrator {
+                IntegratorName::Rk2 => Integrator::SspRk2,
+                IntegratorName::Leapfrog => Integrator::Leapfrog,
+            },
             TimeStepRule {
                 cfl: p.cfl,
                 ..TimeStepRule::default()
             },
         )?
         .with_smoothing(Smoothing(p.smoothing));
+        if let Some(c) = carried {
+            solver.carry(c);
+        }
         let mut targets: Vec<f64> = p.snapshots.iter().map(|t| t + shift).collect();
         targets.push(p.t_end);
         targets.sort_by(f64::total_cmp);
@@ -476,6 +548,7 @@ impl ImpactStage {
             order: x_order(&state),
             crossed: None,
             window,
+            carried: None,
         };
         for (k, &target) in targets.iter().enumerate() {
             let snap = snapshot(k);

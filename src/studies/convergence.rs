@@ -2,8 +2,9 @@
 //! combination of the swept values other than the resolution, i.e. one scheme), the
 //! error at each resolution beside the run's cost, and the observed order. It reads
 //! only the study's summary, so `figures` redraws it from the cache; the charts (error
-//! against particle-steps, log-log) let a user read off which scheme reaches a wanted
-//! accuracy at the lowest cost.
+//! against particle rate evaluations, log-log: an integrator that evaluates the rates
+//! once a step costs half as much a step as one that evaluates them twice) let a user
+//! read off which scheme reaches a wanted accuracy at the lowest cost.
 
 use super::sweep::Summary;
 use crate::config::experiment::{Combination, Convergence, Experiment, plain};
@@ -19,6 +20,8 @@ pub struct Point {
     pub resolution: f64,
     /// Particles times time steps of the impact.
     pub particle_steps: f64,
+    /// Particles times rate evaluations of the impact: the cost the charts show.
+    pub particle_evaluations: f64,
     /// Wall time of the impact when it was computed, s.
     pub wall_time: f64,
     /// The error (see [`Line::quantity`]).
@@ -60,7 +63,8 @@ pub fn lines(exp: &Experiment, summary: &Summary) -> Vec<Line> {
     let (line_of, lines) = exp.combinations(|n| n != spec.along);
     let columns = summary.columns();
     let column = |name: &str| summary.column(name);
-    let [steps, wall] = ["particle_steps", "impact_wall_time"].map(column);
+    let [steps, evaluations, wall] =
+        ["particle_steps", "particle_evaluations", "impact_wall_time"].map(column);
     let resolution: Vec<f64> = summary
         .rows
         .iter()
@@ -85,6 +89,7 @@ pub fn lines(exp: &Experiment, summary: &Summary) -> Vec<Line> {
             let point = |k: usize, error: f64| Point {
                 resolution: resolution[k],
                 particle_steps: steps[k],
+                particle_evaluations: evaluations[k],
                 wall_time: wall[k],
                 error,
             };
@@ -180,18 +185,19 @@ pub fn observed_order(points: &[Point]) -> f64 {
 /// The points as CSV, one row per (case, line, quantity, resolution).
 pub fn points_csv(lines: &[Line], along: &str) -> String {
     let mut out = format!(
-        "case,line,quantity,{along},particle_steps,impact_wall_time,error,observed_order\n"
+        "case,line,quantity,{along},particle_steps,particle_evaluations,impact_wall_time,error,observed_order\n"
     );
     for l in lines {
         for p in &l.points {
             let _ = writeln!(
                 out,
-                "{},{},{},{},{:e},{:e},{:e},{:.3}",
+                "{},{},{},{},{:e},{:e},{:e},{:e},{:.3}",
                 l.case,
                 l.label,
                 l.quantity,
                 p.resolution,
                 p.particle_steps,
+                p.particle_evaluations,
                 p.wall_time,
                 p.error,
                 l.order
@@ -206,7 +212,7 @@ pub fn points_csv(lines: &[Line], along: &str) -> String {
 pub fn orders_table(lines: &[Line]) -> String {
     let mut out = format!(
         "  {:<12} {:<34} {:<26} {:>6} {:>12} {:>12}\n",
-        "case", "quantity", "line", "order", "finest err", "part-steps"
+        "case", "quantity", "line", "order", "finest err", "part-evals"
     );
     for l in lines {
         let last = l.points.last();
@@ -218,7 +224,7 @@ pub fn orders_table(lines: &[Line]) -> String {
             l.label,
             l.order,
             last.map_or(f64::NAN, |p| p.error),
-            last.map_or(f64::NAN, |p| p.particle_steps)
+            last.map_or(f64::NAN, |p| p.particle_evaluations)
         );
     }
     out
@@ -244,7 +250,7 @@ pub fn write(lines: &[Line], along: &str, dir: &Path) -> Result<(), String> {
     let labels = names(&|l| &l.label);
     let quantities = names(&|l| &l.quantity);
     let index = |names: &[String], n: &str| names.iter().position(|x| x == n).unwrap() as f64;
-    let mut data: [Vec<f64>; 8] = Default::default();
+    let mut data: [Vec<f64>; 9] = Default::default();
     for l in lines {
         for p in &l.points {
             for (k, v) in [
@@ -253,6 +259,7 @@ pub fn write(lines: &[Line], along: &str, dir: &Path) -> Result<(), String> {
                 index(&quantities, &l.quantity),
                 p.resolution,
                 p.particle_steps,
+                p.particle_evaluations,
                 p.wall_time,
                 p.error,
                 l.order,
@@ -278,6 +285,11 @@ pub fn write(lines: &[Line], along: &str, dir: &Path) -> Result<(), String> {
         ),
         ("resolution", "1", "value of the swept resolution parameter"),
         ("particle_steps", "1", "particles times impact time steps"),
+        (
+            "particle_evaluations",
+            "1",
+            "particles times impact rate evaluations",
+        ),
         (
             "impact_wall_time",
             "s",
@@ -333,6 +345,7 @@ mod tests {
             .map(|&(resolution, error)| Point {
                 resolution,
                 particle_steps: resolution * resolution,
+                particle_evaluations: 2.0 * resolution * resolution,
                 wall_time: 1.0,
                 error,
             })

@@ -674,7 +674,7 @@ pub fn convergence_figures(lines: &[Line], dir: &Path) -> Result<Vec<PathBuf>, S
                         } else {
                             format!("{} (order n/a)", l.label)
                         },
-                        x: l.points.iter().map(|p| p.particle_steps).collect(),
+                        x: l.points.iter().map(|p| p.particle_evaluations).collect(),
                         y: l.points.iter().map(|p| p.error).collect(),
                         lower_bounds: vec![],
                     })
@@ -686,7 +686,7 @@ pub fn convergence_figures(lines: &[Line], dir: &Path) -> Result<Vec<PathBuf>, S
         line_panels_with(
             &stem,
             &format!("Error against cost: {case}"),
-            "cost: particle-steps of the impact",
+            "cost: particles x rate evaluations of the impact",
             &panels,
             LineOptions {
                 log_x: true,

@@ -5,6 +5,7 @@
 //! computing nothing). A run whose computation broke down is a row too, which says
 //! where and why.
 
+use crate::config::IntegratorName;
 use crate::config::experiment::{Experiment, plain};
 use crate::engine::stage::Breakdown;
 use crate::engine::store::read_manifest;
@@ -85,13 +86,15 @@ pub struct Row {
     pub numbers: Vec<(String, f64)>,
 }
 
-/// The cost columns of every row: particles, time steps, their product, and the wall
-/// time the impact took when it was computed (from its manifest; a cached run keeps
-/// the time of the run that computed it).
-pub const COST: [(&str, &str); 4] = [
+/// The cost columns of every row: particles, time steps, their product, particles
+/// times rate evaluations (two a step with SSP-RK2, one with the leapfrog, plus its
+/// first), and the wall time the impact took when it was computed (from its manifest;
+/// a cached run keeps the time of the run that computed it).
+pub const COST: [(&str, &str); 5] = [
     ("particles", "1"),
     ("steps", "1"),
     ("particle_steps", "1"),
+    ("particle_evaluations", "1"),
     ("impact_wall_time", "s"),
 ];
 
@@ -190,12 +193,33 @@ pub fn collect(exp: &Experiment, results: &[RunResult]) -> Result<Summary, Strin
 fn cost(impact: &Path) -> Result<Vec<(String, f64)>, String> {
     let [particles, steps] = dimension_lengths(impact, ["particle", "step"])?.map(|n| n as f64);
     let m = read_manifest(impact.parent().unwrap_or(Path::new(".")))?;
+    let evaluations = match integrator_of(impact)? {
+        IntegratorName::Rk2 => 2.0 * steps,
+        IntegratorName::Leapfrog => steps + 1.0,
+    };
     Ok(vec![
         ("particles".into(), particles),
         ("steps".into(), steps),
         ("particle_steps".into(), particles * steps),
+        ("particle_evaluations".into(), particles * evaluations),
         ("impact_wall_time".into(), m.finished - m.started),
     ])
+}
+
+/// The integrator an impact output was computed with, from its `parameters`
+/// attribute (absent: the default).
+fn integrator_of(impact: &Path) -> Result<IntegratorName, String> {
+    let attrs = global_attributes(impact)?;
+    let Some((_, text)) = attrs.iter().find(|(k, _)| k == "parameters") else {
+        return Err(format!("{}: no parameters attribute", impact.display()));
+    };
+    let params: serde_yaml::Value =
+        serde_yaml::from_str(text).map_err(|e| format!("{}: parameters: {e}", impact.display()))?;
+    match params.get("scheme").and_then(|s| s.get("integrator")) {
+        None => Ok(IntegratorName::default()),
+        Some(name) => serde_yaml::from_value(name.clone())
+            .map_err(|e| format!("{}: parameters: scheme.integrator: {e}", impact.display())),
+    }
 }
 
 impl Summary {

@@ -239,6 +239,18 @@ pub fn piston<const D: usize>(
     u_piston: f64,
     steps: u64,
 ) -> PistonRun<D> {
+    piston_with(nx, n_cross, scheme, Integrator::SspRk2, u_piston, steps)
+}
+
+/// [`piston`] with another integrator.
+pub fn piston_with<const D: usize>(
+    nx: usize,
+    n_cross: usize,
+    scheme: Box<dyn Scheme<D>>,
+    integrator: Integrator,
+    u_piston: f64,
+    steps: u64,
+) -> PistonRun<D> {
     const DX: f64 = 1e-6;
     let water = Material::water();
     let parts = column::<D>(DX, nx, n_cross)
@@ -253,6 +265,7 @@ pub fn piston<const D: usize>(
         n_cross as f64 * DX,
     );
     let mut solver = solver(vec![water], domain, scheme);
+    solver.integrator = integrator;
     let mut state = State::new(parts);
     let t0 = state.particles.totals();
     let mut impulse = Vector::<D>::zeros();
