@@ -23,16 +23,16 @@ for f in relaxation_lengths phase_velocities slices_0.8ns slices_11.1ns slices_1
     cp "$run/$f.png" "$here/paper-window-$f.png"
 done
 
-# The resolution study: the lengths over particles per D, one line per scheme and
-# threshold. A study not yet through draws the runs that are (and exits 1 naming the
-# others): the figure is taken all the same.
-"$bin" figures experiments/window-resolution.yaml --artifacts "$cache" --out "$tmp/study" \
-    >/dev/null || test -f "$tmp/study/studies/window-resolution/relaxation_length.png"
-cp "$tmp/study/studies/window-resolution/relaxation_length.png" "$here/window-resolution.png"
-
 # Speed against accuracy: water onto gold, error against cost, one line per scheme (the
 # lines whose runs CACHE holds; the study exits 1 naming the others, the chart is taken
 # all the same).
 "$bin" figures experiments/convergence.yaml --artifacts "$cache" --out "$tmp/conv" \
     >/dev/null || test -f "$tmp/conv/studies/convergence/convergence_water-gold.png"
 cp "$tmp/conv/studies/convergence/convergence_water-gold.png" "$here/convergence_water-gold.png"
+
+# The resolution study: the lengths over particles per D, one line per scheme and
+# threshold. A study not yet through draws the runs that are (and exits 1 naming the
+# others): the figure is taken all the same.
+"$bin" figures experiments/window-resolution.yaml --artifacts "$cache" --out "$tmp/study" \
+    >/dev/null || test -f "$tmp/study/studies/window-resolution/relaxation_length.png"
+cp "$tmp/study/studies/window-resolution/relaxation_length.png" "$here/window-resolution.png"
