@@ -15,7 +15,8 @@
 # its EOS), gold's. The transmitted shock is then well inside the metal and the water
 # has not been shocked a third time. Velocities 500 to 8000 m/s; CFL 0.1 to 1.0
 # (validation refuses more than 1). Schemes: contact SPH first order; second order with minmod and
-# with van Leer (both with the shock switch); the Monaghan baseline (alpha 1, beta 2).
+# with van Leer (both with the shock switch); the Monaghan baseline (alpha 1, beta 2);
+# all with SSP-RK2; and contact SPH first order with the leapfrog.
 #
 # Beyond the EOS: from some v0 on, the exact state of the scene itself is beyond the
 # seed-form Mie-Grueneisen EOS's limit (imaginary sound speed; for gold from
@@ -49,9 +50,11 @@ cases:
 sweep:
   impact.cfl: [0.1, 0.2, 0.3, 0.5, 0.7, 1.0]
 zip:
-  impact.scheme.kind: [contact, contact, contact, monaghan]
-  impact.scheme.order: [first, second, second, first]
-  impact.scheme.limiter: [minmod, minmod, van_leer, minmod]
+  impact.scheme.kind: [contact, contact, contact, monaghan, contact]
+  impact.scheme.order: [first, second, second, first, first]
+  impact.scheme.limiter: [minmod, minmod, van_leer, minmod, minmod]
+  impact.scheme.integrator: [rk2, rk2, rk2, rk2, leapfrog]
 stability:
   oscillation_limit: 0.1
-  labels: [contact 1st order, contact 2nd minmod, contact 2nd van Leer, Monaghan AV]
+  labels: [contact 1st order, contact 2nd minmod, contact 2nd van Leer, Monaghan AV,
+           contact 1st leapfrog]

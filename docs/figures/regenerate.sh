@@ -30,6 +30,10 @@ done
     >/dev/null || test -f "$tmp/conv/studies/convergence/convergence_water-gold.png"
 cp "$tmp/conv/studies/convergence/convergence_water-gold.png" "$here/convergence_water-gold.png"
 
+# The stability map of the leapfrog: outcome over v0 and CFL, one panel per metal.
+"$bin" figures experiments/stability.yaml --artifacts "$cache" --out "$tmp/stab" >/dev/null
+cp "$tmp/stab/studies/stability/stability_5.png" "$here/stability_5.png"
+
 # The resolution study: the lengths over particles per D, one line per scheme and
 # threshold. A study not yet through draws the runs that are (and exits 1 naming the
 # others): the figure is taken all the same.
