@@ -444,6 +444,12 @@ impl ImpactStage {
             false => None,
         };
         let leapfrog = p.scheme.integrator == IntegratorName::Leapfrog;
+        if leapfrog && window.is_some() {
+            note!(
+                "impact: the leapfrog evaluates the rates twice a step in a window, as SSP-RK2 \
+                 does (its boundaries move between steps)"
+            );
+        }
         let mut carried = None;
         let (mut state, history, series) =
             match newest_checkpoint::<D>(work, window.is_some(), leapfrog) {
