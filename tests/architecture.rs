@@ -97,10 +97,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ),
     ("estimate", &["config", "io", "physics"]),
     ("resources", &["config", "estimate"]),
-    (
-        "cli",
-        &["config", "console", "engine", "io", "stages", "studies"],
-    ),
+    ("cli", &["console", "engine", "stages", "studies"]),
     ("main", &["cli", "console"]),
 ];
 
