@@ -133,6 +133,16 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
     assert_eq!(code, 0, "{err}");
     let doc: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(doc["manifest"]["stage"], "analysis");
+    // A key's first digits name it, as git's short hashes do; digits no key starts
+    // with are bad input.
+    let (code, short, err) = mesoshock(dir.path(), &["show", &key[..8], "--json"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(short, out);
+    let none = if key.starts_with('0') { "ffff" } else { "0000" };
+    let none = format!("{none}{}", &key[4..12]);
+    let (code, _, err) = mesoshock(dir.path(), &["show", &none]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("has a key starting with"), "{err}");
     // gc: a second pipeline's geometry goes unless that pipeline is named.
     std::fs::write(
         dir.path().join("other.yaml"),

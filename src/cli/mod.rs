@@ -97,7 +97,7 @@ pub enum Command {
     },
     /// An artifact's manifest and scalar results, by stage name or key.
     Show {
-        /// A stage of the pipeline, or a key.
+        /// A stage of the pipeline, or a key (or its first 4 or more digits).
         what: String,
         /// The pipeline file (to turn a stage name into its key).
         #[arg(long, default_value = "pipeline.yaml")]

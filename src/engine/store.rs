@@ -221,6 +221,29 @@ impl Store {
         Ok(with_key.into_iter().next())
     }
 
+    /// Every published artifact whose key starts with `prefix`, as (stage, key), sorted:
+    /// what a short key names, as git takes a short hash.
+    pub fn keys_with_prefix(&self, prefix: &str) -> io::Result<Vec<(String, Key)>> {
+        let mut found = vec![];
+        for stage in fs::read_dir(&self.root)?.filter_map(|e| e.ok()) {
+            if !stage.path().is_dir() {
+                continue;
+            }
+            let name = stage.file_name().to_string_lossy().into_owned();
+            for entry in fs::read_dir(stage.path())?.filter_map(|e| e.ok()) {
+                let key = entry.file_name().to_string_lossy().into_owned();
+                if key.len() == 64
+                    && key.starts_with(prefix)
+                    && entry.path().join(MANIFEST).is_file()
+                {
+                    found.push((name.clone(), Key(key)));
+                }
+            }
+        }
+        found.sort_by(|a, b| (&a.0, &a.1.0).cmp(&(&b.0, &b.1.0)));
+        Ok(found)
+    }
+
     /// The published folder of a key.
     pub fn artifact_dir(&self, stage: &str, key: &Key) -> PathBuf {
         self.root.join(stage).join(&key.0)
@@ -389,6 +412,48 @@ struct FailureRecord {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A short key names the published artifacts whose keys start with it, in any
+    /// stage; unfinished folders and other names are not keys.
+    #[test]
+    fn short_keys_name_the_published_keys_they_start() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(&dir.path().join("cache")).unwrap();
+        let publish = |stage: &str, key: &str| {
+            let d = store.root.join(stage).join(key);
+            fs::create_dir_all(&d).unwrap();
+            fs::write(d.join(MANIFEST), b"{}").unwrap();
+        };
+        let (a, b, c) = ("ab12".repeat(16), "ab13".repeat(16), "cd".repeat(32));
+        publish("impact", &a);
+        publish("relax", &b);
+        publish("impact", &c);
+        fs::create_dir_all(
+            store
+                .root
+                .join("impact")
+                .join(format!("{}.partial", "ab".repeat(32))),
+        )
+        .unwrap();
+        let names = |prefix: &str| -> Vec<(String, String)> {
+            store
+                .keys_with_prefix(prefix)
+                .unwrap()
+                .into_iter()
+                .map(|(s, k)| (s, k.0))
+                .collect()
+        };
+        assert_eq!(
+            names("ab1"),
+            [
+                ("impact".to_string(), a.clone()),
+                ("relax".to_string(), b.clone())
+            ]
+        );
+        assert_eq!(names("ab12"), [("impact".to_string(), a.clone())]);
+        assert_eq!(names(&c), [("impact".to_string(), c.clone())]);
+        assert!(names("ef").is_empty());
+    }
 
     #[test]
     fn folders_are_recognised_for_what_they_are() {

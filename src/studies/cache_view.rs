@@ -9,6 +9,10 @@ use crate::engine::key::Key;
 use crate::engine::store::{Lookup, Store};
 use std::path::{Path, PathBuf};
 
+/// The shortest key prefix `show` takes (as git takes a short hash); no stage name is
+/// all hexadecimal digits, so the two never mix.
+const MIN_KEY_PREFIX: usize = 4;
+
 /// Each stage of `pipeline`'s state in the cache `artifacts`, a line each (or JSON).
 pub fn status(pipeline: &Path, artifacts: &Path, json: bool) -> Result<(), Failure> {
     let (_, p, keys) = load_pipeline(pipeline)?;
@@ -57,11 +61,13 @@ pub fn status(pipeline: &Path, artifacts: &Path, json: bool) -> Result<(), Failu
     Ok(())
 }
 
-/// Find an artifact by stage name (through the pipeline) or by key, and print its
-/// manifest and global attributes (or JSON).
+/// Find an artifact by stage name (through the pipeline), by key or by a key's first
+/// [`MIN_KEY_PREFIX`] or more digits, and print its manifest and global attributes (or
+/// JSON).
 pub fn show(what: &str, pipeline: &Path, artifacts: &Path, json: bool) -> Result<(), Failure> {
     let store = Store::open_read_only(artifacts);
-    let (stage, key) = if what.len() == 64 && what.chars().all(|c| c.is_ascii_hexdigit()) {
+    let hex = what.chars().all(|c| c.is_ascii_hexdigit());
+    let (stage, key) = if hex && what.len() == 64 {
         let stage = store
             .stage_holding(&Key(what.to_string()))
             .map_err(|e| bad(format!("{}: {e}", artifacts.display())))?
@@ -72,6 +78,27 @@ pub fn show(what: &str, pipeline: &Path, artifacts: &Path, json: bool) -> Result
                 ))
             })?;
         (stage, Key(what.to_string()))
+    } else if hex && (MIN_KEY_PREFIX..64).contains(&what.len()) {
+        let found = store
+            .keys_with_prefix(&what.to_ascii_lowercase())
+            .map_err(|e| bad(format!("{}: {e}", artifacts.display())))?;
+        match found.as_slice() {
+            [one] => one.clone(),
+            [] => {
+                return Err(bad(format!(
+                    "no published artifact in {} has a key starting with {what}",
+                    artifacts.display()
+                )));
+            }
+            many => {
+                let list: Vec<String> = many.iter().map(|(s, k)| format!("{s} {}", k.0)).collect();
+                return Err(bad(format!(
+                    "the key prefix {what} is ambiguous in {}: {}",
+                    artifacts.display(),
+                    list.join(", ")
+                )));
+            }
+        }
     } else {
         let (_, p, keys) = load_pipeline(pipeline)?;
         let k = p
@@ -80,7 +107,8 @@ pub fn show(what: &str, pipeline: &Path, artifacts: &Path, json: bool) -> Result
             .position(|s| s.name() == what)
             .ok_or_else(|| {
                 bad(format!(
-                    "'{what}' is neither a stage of {} nor a key",
+                    "'{what}' is neither a stage of {} nor a key (a key may be shortened \
+                     to {MIN_KEY_PREFIX} or more digits)",
                     pipeline.display()
                 ))
             })?;
