@@ -223,7 +223,7 @@ fn mean_layers(start: f64, sweep: f64, peak: f64, duration: f64) -> f64 {
 }
 
 /// A duration in the largest unit that keeps it above 1.
-fn duration(s: f64) -> String {
+pub fn duration(s: f64) -> String {
     if s < 120.0 {
         format!("{s:.0} s")
     } else if s < 7200.0 {

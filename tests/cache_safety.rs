@@ -436,7 +436,7 @@ fn read_only_commands_write_nothing() {
         vec!["status"],
         vec!["status", "--json"],
         vec!["gc", "--dry-run"],
-        vec!["show", "analysis", "--pipeline"],
+        vec!["show", "analysis"],
     ];
     for args in &reads {
         let out = run_within(

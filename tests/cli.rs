@@ -83,9 +83,25 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
     };
     assert_eq!(
         states(&rows),
-        ["cached", "cached", "missing", "missing", "missing"]
+        ["cached", "cached", "stale", "stale", "stale"]
     );
     assert_eq!(rows[2]["changed"][0], "v0: 2000.0 -> 2500.0", "{rows}");
+    assert_eq!(rows[3]["changed"], serde_json::json!([]), "{rows}");
+    // The text says the same, and run --dry-run says it too.
+    let (_, text_rows, _) = mesoshock(dir.path(), &["status", "faster.yaml"]);
+    let (code, dry, err) = mesoshock(dir.path(), &["run", "faster.yaml", "--dry-run"]);
+    assert_eq!(code, 0, "{err}");
+    for out in [&text_rows, &dry] {
+        assert!(out.lines().next().unwrap().contains("cached"), "{out}");
+        assert!(
+            out.lines().nth(2).unwrap().contains("stale") && out.contains("v0: 2000.0 -> 2500.0"),
+            "{out}"
+        );
+        assert!(
+            out.lines().nth(4).unwrap().contains("an input changed"),
+            "{out}"
+        );
+    }
     // A new analysis threshold: only analysis is missing, and only analysis runs.
     let threshold = text.replace("[0.1, 0.05, 0.02]", "[0.1, 0.05, 0.03]");
     assert_ne!(threshold, text);
@@ -94,7 +110,7 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
     let rows: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(
         states(&rows),
-        ["cached", "cached", "cached", "cached", "missing"]
+        ["cached", "cached", "cached", "cached", "stale"]
     );
     let (code, _, err) = mesoshock(dir.path(), &["run", "threshold.yaml"]);
     assert_eq!(code, 0, "{err}");
@@ -121,6 +137,23 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
         .unwrap();
     assert!((phi - 0.3).abs() < 0.02, "realised phi {phi}");
     assert_eq!(doc["manifest"]["stage"], "geometry");
+    // Parameters are objects, times ISO 8601 beside the epoch, and the manifest says
+    // how to compute it again: the command line and the commit built from.
+    assert_eq!(doc["attributes"]["parameters"]["seed"], 1, "{doc}");
+    assert_eq!(doc["manifest"]["params"]["fluid"], "water", "{doc}");
+    let finished = doc["manifest"]["finished_utc"].as_str().unwrap();
+    assert!(
+        finished.starts_with("20") && finished.ends_with('Z'),
+        "{finished}"
+    );
+    assert!(doc["manifest"]["finished"].is_f64(), "{doc}");
+    assert_eq!(doc["manifest"]["command"][1], "run", "{doc}");
+    let commit = doc["manifest"]["git_commit"].as_str().unwrap();
+    assert!(commit.len() >= 40 || commit == "unknown", "{commit}");
+    // A stage the cache lacks is missing (exit 1), not bad input.
+    let (code, _, err) = mesoshock(dir.path(), &["show", "analysis", "faster.yaml"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("not computed yet"), "{err}");
     // show by key finds the analysis, not the figures drawn under the same key.
     let figures = dir.path().join("artifacts/figures");
     let key = std::fs::read_dir(dir.path().join("artifacts/analysis"))
@@ -208,6 +241,19 @@ fn bad_input_exits_2_and_leaves_the_cache_unchanged() {
     assert!(err.contains("missing.yaml: cannot read"), "{err}");
     let (code, _, err) = mesoshock(dir.path(), &["run", "--until", "nope"]);
     assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("no such stage (the stages: geometry,"),
+        "{err}"
+    );
+    // A bad stage name is refused before a cache folder is made.
+    for flag in ["--until", "--force"] {
+        let (code, _, err) = mesoshock(
+            dir.path(),
+            &["run", flag, "nope", "--artifacts", "fresh-cache"],
+        );
+        assert_eq!(code, 2, "{err}");
+        assert!(!dir.path().join("fresh-cache").exists(), "{flag}");
+    }
     // An unusable cache folder (a file where the folder should be; root can write
     // anywhere, so permissions would not make it fail here).
     std::fs::write(dir.path().join("not-a-folder"), b"").unwrap();

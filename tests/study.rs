@@ -103,6 +103,20 @@ fn study_shares_stages_and_figures_compute_nothing() {
     let (_, out, _) = mesoshock(d, &["study", "sweep.yaml", "--dry-run"]);
     assert_eq!(out.matches("): cached").count(), 3, "{out}");
     assert_eq!(out.matches("): to compute from impact").count(), 1, "{out}");
+    // status of the experiment says the same, run by run, and reads only.
+    let (code, out, err) = mesoshock(d, &["status", "sweep.yaml", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let runs: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let states: Vec<String> = (0..4)
+        .map(|r| runs[r]["stages"][2]["state"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(states.iter().filter(|s| *s == "cached").count(), 3, "{out}");
+    assert_eq!(
+        states.iter().filter(|s| *s == "missing").count(),
+        1,
+        "{out}"
+    );
+    assert_eq!(runs[0]["stages"][0]["state"], "cached", "{out}");
     // What is there is still drawn, and the summary says which run is missing.
     let out_dir = d.join("partial");
     let (code, _, err) = mesoshock(
@@ -151,6 +165,7 @@ fn a_run_that_breaks_down_is_a_row_and_the_others_go_on() {
     let (code, out, _) = mesoshock(d, &["study", "v.yaml", "--dry-run"]);
     assert_eq!(code, 0);
     assert_eq!(out.matches("): to compute").count(), 2, "{out}");
+    assert!(out.contains("to compute: 2 runs (2 impacts,"), "{out}");
     assert!(!d.join("artifacts").exists());
     let (code, out, err) = mesoshock(d, &["study", "v.yaml", "--threads", "2"]);
     assert_eq!(code, 1, "{out}\n{err}");
@@ -220,4 +235,29 @@ fn a_run_that_breaks_down_is_a_row_and_the_others_go_on() {
 
 fn count_files(dir: &Path) -> usize {
     std::fs::read_dir(dir).map_or(0, |d| d.filter_map(|e| e.ok()).count())
+}
+
+/// `study --dry-run` names a run that repeats another's keys, counts it once in the
+/// cost, and computes nothing.
+#[test]
+fn a_dry_run_says_which_runs_are_the_same_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/stability/water-gold.yaml");
+    let sweep = format!(
+        "base: {}\nzip:\n  impact.v0: [2000.0, 2500.0, 2000.0]\n",
+        base.display()
+    );
+    std::fs::write(d.join("same.yaml"), sweep).unwrap();
+    let (code, out, err) = mesoshock(d, &["study", "same.yaml", "--dry-run"]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(lines[0].ends_with("): to compute"), "{out}");
+    assert!(lines[2].ends_with("): the same run as run 1"), "{out}");
+    assert!(
+        out.contains("to compute: 2 runs (2 impacts,")
+            && out.contains("1 run repeats another run's keys and is computed once"),
+        "{out}"
+    );
+    assert!(!d.join("artifacts").exists());
 }

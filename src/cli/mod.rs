@@ -1,7 +1,8 @@
 //! The command line (clap): turns arguments into calls of the library
 //! ([`crate::studies`] for `run`, `study` and `figures`; [`vtk`] for `vtk`) and its
-//! [`Failure`] into exit codes: 0 done, 1 a stage failed, 2 bad input (`status`,
-//! `show` and `gc`: [`crate::studies::cache_view`]).
+//! [`Failure`] into exit codes, the same for every subcommand: 0 done, 1 something
+//! failed or is missing from the cache, 2 bad input (`status`, `show` and `gc`:
+//! [`crate::studies::cache_view`]).
 
 mod vtk;
 
@@ -100,7 +101,7 @@ pub enum Command {
         /// A stage of the pipeline, or a key (or its first 4 or more digits).
         what: String,
         /// The pipeline file (to turn a stage name into its key).
-        #[arg(long, default_value = "pipeline.yaml")]
+        #[arg(default_value = "pipeline.yaml")]
         pipeline: PathBuf,
         /// The cache folder.
         #[arg(long, default_value = "artifacts")]
@@ -121,9 +122,10 @@ pub enum Command {
         #[arg(long)]
         dry_run: bool,
     },
-    /// Each stage's state in the cache.
+    /// Each stage's state in the cache: cached, missing, stale, partial, corrupt or
+    /// failed; of a pipeline, or of every run of an experiment.
     Status {
-        /// The pipeline file.
+        /// A pipeline or experiment file.
         #[arg(default_value = "pipeline.yaml")]
         pipeline: PathBuf,
         /// The cache folder.

@@ -286,6 +286,8 @@ impl Pipeline {
             params: super::canon::canonical(&s.params()).map_err(|e| err(name, e))?,
             inputs: input_keys,
             program_version: env!("CARGO_PKG_VERSION").to_string(),
+            git_commit: env!("MESOSHOCK_GIT_COMMIT").to_string(),
+            command: std::env::args().collect(),
             output: s.output_name().to_string(),
             output_blake3: hash,
             output_bytes: bytes,

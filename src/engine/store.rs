@@ -34,6 +34,13 @@ pub struct Manifest {
     pub inputs: Vec<String>,
     /// Program version that computed it.
     pub program_version: String,
+    /// The git commit the program was built from ("unknown" where it was built outside
+    /// a git checkout, or before manifests recorded it).
+    #[serde(default = "unknown")]
+    pub git_commit: String,
+    /// The command line that computed it (empty before manifests recorded it).
+    #[serde(default)]
+    pub command: Vec<String>,
     /// Output file name inside the artifact folder.
     pub output: String,
     /// blake3 of the output file.
@@ -48,13 +55,18 @@ pub struct Manifest {
     pub host: String,
 }
 
+/// What a manifest says of a provenance it did not record.
+fn unknown() -> String {
+    "unknown".to_string()
+}
+
 /// The state of one key in the cache.
 #[derive(Debug)]
 pub enum Lookup {
     /// Not there.
     Missing,
     /// There and intact.
-    Valid(Manifest),
+    Valid(Box<Manifest>),
     /// There but unusable, and why.
     Corrupt(String),
 }
@@ -283,7 +295,7 @@ impl Store {
             Ok((hash, bytes))
                 if hash == manifest.output_blake3 && bytes == manifest.output_bytes =>
             {
-                Lookup::Valid(manifest)
+                Lookup::Valid(Box::new(manifest))
             }
             Ok((_, bytes)) => Lookup::Corrupt(format!(
                 "{}: checksum mismatch ({bytes} bytes, manifest says {})",
@@ -484,6 +496,8 @@ mod tests {
             params: "{}".into(),
             inputs: vec![],
             program_version: "0".into(),
+            git_commit: unknown(),
+            command: vec![],
             output: "output.nc".into(),
             output_blake3: String::new(),
             output_bytes: 0,

@@ -119,6 +119,40 @@ pub fn read_number(path: &Path, name: &str) -> Result<f64, String> {
     }
 }
 
+/// The global attributes of a file as JSON values of the file's own types: text as
+/// strings, numbers as numbers, arrays as arrays.
+pub fn global_attributes_json(
+    path: &Path,
+) -> Result<serde_json::Map<String, serde_json::Value>, String> {
+    use netcdf::AttributeValue as A;
+    use serde_json::{Value, json};
+    let f = open(path)?;
+    let mut out = serde_json::Map::new();
+    for a in f.attributes() {
+        let value = match a.value().map_err(|e| fail(path, a.name(), e))? {
+            A::Str(s) => Value::String(s),
+            A::Strs(s) => json!(s),
+            A::Short(v) => json!(v),
+            A::Shorts(v) => json!(v),
+            A::Int(v) => json!(v),
+            A::Ints(v) => json!(v),
+            A::Uint(v) => json!(v),
+            A::Uints(v) => json!(v),
+            A::Longlong(v) => json!(v),
+            A::Longlongs(v) => json!(v),
+            A::Ulonglong(v) => json!(v),
+            A::Ulonglongs(v) => json!(v),
+            A::Float(v) => json!(v),
+            A::Floats(v) => json!(v),
+            A::Double(v) => json!(v),
+            A::Doubles(v) => json!(v),
+            other => Value::String(format!("{other:?}")),
+        };
+        out.insert(a.name().to_string(), value);
+    }
+    Ok(out)
+}
+
 /// The global attributes of a file as (name, text) pairs, numbers printed.
 pub fn global_attributes(path: &Path) -> Result<Vec<(String, String)>, String> {
     let f = open(path)?;

@@ -1,9 +1,10 @@
 //! What the cache holds for a pipeline or experiment, read and tidied: `status` (each
-//! stage's state: cached, partial, missing or stale, and what changed), `show` (an
-//! artifact's manifest and scalar results) and `gc` (remove what no given file refers
-//! to). The command line only parses their arguments and maps a [`Failure`].
+//! stage's [`StageState`]), `show` (an artifact's manifest and scalar results) and
+//! `gc` (remove what no given file refers to). The command line only parses their
+//! arguments and maps a [`Failure`].
 
-use super::pipelines::{Failure, bad, lease, load_pipeline, pipeline_of};
+use super::pipelines::{Failure, bad, failed, lease, load_pipeline, pipeline_of};
+use super::stage_state::StageState;
 use crate::config;
 use crate::engine::key::Key;
 use crate::engine::store::{Lookup, Store};
@@ -13,52 +14,75 @@ use std::path::{Path, PathBuf};
 /// all hexadecimal digits, so the two never mix.
 const MIN_KEY_PREFIX: usize = 4;
 
-/// Each stage of `pipeline`'s state in the cache `artifacts`, a line each (or JSON).
-pub fn status(pipeline: &Path, artifacts: &Path, json: bool) -> Result<(), Failure> {
-    let (_, p, keys) = load_pipeline(pipeline)?;
+/// Each stage's state in the cache `artifacts`, a line each (or JSON): of the pipeline
+/// `file`, or of every run of the experiment `file`, each run under its name.
+pub fn status(file: &Path, artifacts: &Path, json: bool) -> Result<(), Failure> {
+    let text = config::read(file).map_err(|e| bad(e.to_string()))?;
     let store = Store::open_read_only(artifacts);
-    let mut rows = Vec::new();
-    for (s, k) in p.stages.iter().zip(&keys) {
-        let state = match store.lookup(s.name(), k) {
-            Lookup::Valid(_) => "cached".to_string(),
-            Lookup::Corrupt(why) => format!("corrupt: {why}"),
-            Lookup::Missing if store.partial_dir(s.name(), k).exists() => {
-                "partial (resumable)".to_string()
-            }
-            Lookup::Missing => "missing".to_string(),
-        };
-        let mut row = serde_json::json!({"stage": s.name(), "key": k.0, "state": state});
-        if state == "missing" {
-            let current = crate::engine::canon::canonical(&s.params()).unwrap_or_default();
-            if let Some(changed) = store.changed_since_latest(s.name(), &current) {
-                row["changed"] = serde_json::json!(changed);
+    if !config::experiment::is_experiment(&text) {
+        let (_, p, keys) = load_pipeline(file)?;
+        let states = stage_states(&store, &p, &keys, true);
+        if json {
+            out!(
+                "{}",
+                serde_json::to_string_pretty(&states_json(&states)).expect("json")
+            );
+        } else {
+            for (name, key, state) in &states {
+                out!("{}", state.line(name, key));
             }
         }
-        rows.push(row);
+        return Ok(());
+    }
+    let exp = config::experiment::load_experiment(file).map_err(|e| bad(e.to_string()))?;
+    let mut runs = vec![];
+    for (k, r) in exp.runs.iter().enumerate() {
+        let (p, keys) = pipeline_of(&r.config)?;
+        runs.push((k + 1, r.describe(), stage_states(&store, &p, &keys, false)));
     }
     if json {
+        let rows: Vec<serde_json::Value> = runs
+            .iter()
+            .map(|(k, what, states)| {
+                serde_json::json!({"run": k, "values": what, "stages": states_json(states)})
+            })
+            .collect();
         out!("{}", serde_json::to_string_pretty(&rows).expect("json"));
     } else {
-        for r in &rows {
-            if let Some(changed) = r.get("changed").and_then(|c| c.as_array()) {
-                let what = if changed.is_empty() {
-                    "an input changed".to_string()
-                } else {
-                    let items: Vec<&str> = changed.iter().filter_map(|c| c.as_str()).collect();
-                    items.join(", ")
-                };
-                out!("{:<10} stale    {what}", r["stage"].as_str().unwrap_or(""));
-                continue;
+        for (k, what, states) in &runs {
+            out!("run {k}: {what}");
+            for (name, key, state) in states {
+                out!("  {}", state.line(name, key));
             }
-            out!(
-                "{:<10} {:<9} {}",
-                r["stage"].as_str().unwrap_or(""),
-                r["state"].as_str().unwrap_or(""),
-                r["key"].as_str().unwrap_or("")
-            );
         }
     }
     Ok(())
+}
+
+/// Each stage of a pipeline with its key and its state in `store` (see
+/// [`StageState::of`] for `stale_against_latest`).
+fn stage_states(
+    store: &Store,
+    p: &crate::engine::runner::Pipeline,
+    keys: &[Key],
+    stale_against_latest: bool,
+) -> Vec<(String, Key, StageState)> {
+    p.stages
+        .iter()
+        .zip(keys)
+        .map(|(s, k)| {
+            let state = StageState::of(store, s.as_ref(), k, stale_against_latest);
+            (s.name().to_string(), k.clone(), state)
+        })
+        .collect()
+}
+
+/// The rows of `status --json` for one pipeline.
+fn states_json(states: &[(String, Key, StageState)]) -> Vec<serde_json::Value> {
+    states
+        .iter()
+        .map(|(name, key, state)| state.json(name, key))
+        .collect()
 }
 
 /// Find an artifact by stage name (through the pipeline), by key or by a key's first
@@ -115,25 +139,44 @@ pub fn show(what: &str, pipeline: &Path, artifacts: &Path, json: bool) -> Result
         (what.to_string(), keys[k].clone())
     };
     let manifest = match store.lookup(&stage, &key) {
-        Lookup::Valid(m) => m,
-        Lookup::Corrupt(why) => return Err(bad(format!("{stage} {key}: corrupt: {why}"))),
-        Lookup::Missing => return Err(bad(format!("{stage} {key}: not computed yet"))),
+        Lookup::Valid(m) => *m,
+        Lookup::Corrupt(why) => return Err(failed(format!("{stage} {key}: corrupt: {why}"))),
+        Lookup::Missing => return Err(failed(format!("{stage} {key}: not computed yet"))),
     };
     let output = store.artifact_dir(&stage, &key).join(&manifest.output);
-    let attrs = crate::io::netcdf_file::global_attributes(&output).map_err(bad)?;
     if json {
-        let attrs: serde_json::Map<String, serde_json::Value> = attrs
-            .into_iter()
-            .map(|(k, v)| (k, serde_json::Value::String(v)))
-            .collect();
-        let doc = serde_json::json!({"manifest": manifest, "output": output, "attributes": attrs});
+        let mut attrs = crate::io::netcdf_file::global_attributes_json(&output).map_err(failed)?;
+        if let Some(serde_json::Value::String(yaml)) = attrs.get("parameters")
+            && let Ok(object) = serde_yaml::from_str::<serde_json::Value>(yaml)
+        {
+            attrs.insert("parameters".into(), object);
+        }
+        let doc = serde_json::json!({
+            "stage": stage,
+            "key": key.0,
+            "output": output,
+            "manifest": manifest_json(&manifest),
+            "attributes": attrs,
+        });
         out!("{}", serde_json::to_string_pretty(&doc).expect("json"));
     } else {
+        let attrs = crate::io::netcdf_file::global_attributes(&output).map_err(failed)?;
         out!("{stage} {key}\noutput {}", output.display());
         out!(
-            "computed {:.1} s on {}",
+            "computed {:.1} s on {}, finished {}",
             manifest.finished - manifest.started,
-            manifest.host
+            manifest.host,
+            iso_8601(manifest.finished)
+        );
+        out!(
+            "by mesoshock {} (commit {}){}",
+            manifest.program_version,
+            manifest.git_commit,
+            if manifest.command.is_empty() {
+                String::new()
+            } else {
+                format!(": {}", manifest.command.join(" "))
+            }
         );
         for (k, v) in attrs {
             if k != "parameters" {
@@ -143,6 +186,24 @@ pub fn show(what: &str, pipeline: &Path, artifacts: &Path, json: bool) -> Result
         out!("parameters: {}", manifest.params);
     }
     Ok(())
+}
+
+/// A manifest as JSON for a reader: its parameters as an object (not the canonical
+/// text that was hashed), and its times in ISO 8601 (UTC) beside the epoch seconds.
+fn manifest_json(m: &crate::engine::store::Manifest) -> serde_json::Value {
+    let mut doc = serde_json::to_value(m).expect("a manifest is JSON");
+    if let Ok(params) = serde_json::from_str::<serde_json::Value>(&m.params) {
+        doc["params"] = params;
+    }
+    doc["started_utc"] = serde_json::json!(iso_8601(m.started));
+    doc["finished_utc"] = serde_json::json!(iso_8601(m.finished));
+    doc
+}
+
+/// Seconds since the Unix epoch as an ISO 8601 time in UTC, to the millisecond.
+fn iso_8601(epoch_seconds: f64) -> String {
+    let t = std::time::UNIX_EPOCH + std::time::Duration::from_secs_f64(epoch_seconds.max(0.0));
+    humantime::format_rfc3339_millis(t).to_string()
 }
 
 /// Remove every artifact (and set-aside copy) whose key no given pipeline uses, in a

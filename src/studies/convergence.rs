@@ -8,6 +8,7 @@
 
 use super::sweep::Summary;
 use crate::config::experiment::{Combination, Convergence, Experiment, plain};
+use crate::io::csv_table::{Cell, CsvTable};
 use crate::io::results::{Column, write_results};
 use crate::io::schema::VarSpec;
 use std::fmt::Write as _;
@@ -184,27 +185,33 @@ pub fn observed_order(points: &[Point]) -> f64 {
 
 /// The points as CSV, one row per (case, line, quantity, resolution).
 pub fn points_csv(lines: &[Line], along: &str) -> String {
-    let mut out = format!(
-        "case,line,quantity,{along},particle_steps,particle_evaluations,impact_wall_time,error,observed_order\n"
-    );
+    let mut table = CsvTable::new([
+        "case",
+        "line",
+        "quantity",
+        along,
+        "particle_steps",
+        "particle_evaluations",
+        "impact_wall_time",
+        "error",
+        "observed_order",
+    ]);
     for l in lines {
         for p in &l.points {
-            let _ = writeln!(
-                out,
-                "{},{},{},{},{:e},{:e},{:e},{:e},{:.3}",
-                l.case,
-                l.label,
-                l.quantity,
-                p.resolution,
-                p.particle_steps,
-                p.particle_evaluations,
-                p.wall_time,
-                p.error,
-                l.order
-            );
+            table.row([
+                Cell::Text(&l.case),
+                Cell::Text(&l.label),
+                Cell::Text(&l.quantity),
+                Cell::Number(p.resolution),
+                Cell::Number(p.particle_steps),
+                Cell::Number(p.particle_evaluations),
+                Cell::Number(p.wall_time),
+                Cell::Number(p.error),
+                Cell::Number(l.order),
+            ]);
         }
     }
-    out
+    table.finish()
 }
 
 /// A plain-text table of the lines: case, quantity, line, observed order, and the

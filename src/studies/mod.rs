@@ -2,7 +2,7 @@
 //! the cache ([`pipelines`]), an experiment's sweep with its summary ([`run`],
 //! [`sweep`]), its convergence tables ([`convergence`]) and stability maps
 //! ([`stability`], [`stability_run`]), the figures redrawn from the cache, and what
-//! the cache holds ([`cache_view`]: status, show, gc). The
+//! the cache holds ([`cache_view`]: status, show, gc; [`stage_state`]: one stage's state). The
 //! command line only parses, calls these and maps a [`Failure`] to its exit code.
 
 pub mod cache_view;
@@ -12,6 +12,7 @@ pub mod report;
 pub mod run;
 pub mod stability;
 pub mod stability_run;
+pub mod stage_state;
 pub mod sweep;
 pub mod vtk_export;
 

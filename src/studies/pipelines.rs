@@ -158,7 +158,7 @@ pub fn cached_output(
         .map(|i| &keys[i])
         .ok_or_else(|| format!("the pipeline has no stage {name}"))?;
     match store.lookup(name, k) {
-        Lookup::Valid(m) => Ok((store.artifact_dir(name, k).join(m.output), k.clone())),
+        Lookup::Valid(m) => Ok((store.artifact_dir(name, k).join(&m.output), k.clone())),
         Lookup::Corrupt(why) => Err(format!(
             "stage {name} ({k}) is corrupt: {why}; run it again"
         )),

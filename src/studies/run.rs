@@ -15,6 +15,7 @@ use super::pipelines::{
     threads_or_cores,
 };
 use super::stability_run;
+use super::stage_state::StageState;
 use super::sweep::{self, RunFiles, RunResult, describe_breakdown};
 use crate::config::experiment::{Experiment, is_experiment, load_experiment};
 use crate::config::{self, PipelineConfig};
@@ -73,10 +74,27 @@ pub fn run_pipeline(
     limits: &LimitRequest,
 ) -> Result<(), Failure> {
     let (cfg, p, keys) = load_pipeline(pipeline)?;
+    for (flag, name) in until
+        .iter()
+        .map(|n| ("--until", n))
+        .chain(force.iter().map(|n| ("--force", n)))
+    {
+        if !p.stages.iter().any(|s| s.name() == name) {
+            let names: Vec<&str> = p.stages.iter().map(|s| s.name()).collect();
+            return Err(bad(format!(
+                "{flag} {name}: no such stage (the stages: {})",
+                names.join(", ")
+            )));
+        }
+    }
     let bounds = limits.limits(artifacts)?;
     if dry_run {
+        let store = Store::open_read_only(artifacts);
         for (s, k) in p.stages.iter().zip(&keys) {
-            out!("{}: key {k}", s.name());
+            out!(
+                "{}",
+                StageState::of(&store, s.as_ref(), k, true).line(s.name(), k)
+            );
         }
         let threads = threads_or_cores(threads)?;
         let e = guarded_estimate(&cfg, pipeline, threads, &bounds, true)?;
@@ -94,8 +112,8 @@ pub fn run_pipeline(
         let t = threads_or_cores(threads)?;
         guarded_estimate(&cfg, pipeline, t, &bounds, limits.ignore_limits)?;
     }
-    let store = open_store(artifacts)?;
     let threads = pool(threads)?;
+    let store = open_store(artifacts)?;
     let options = RunOptions {
         force,
         until,
@@ -130,26 +148,33 @@ pub fn run_study(
     limits: &LimitRequest,
 ) -> Result<(), Failure> {
     let exp = load_experiment(experiment).map_err(|e| bad(e.to_string()))?;
-    guard_study(&exp, artifacts, threads, limits)?;
+    let cost = guard_study(&exp, artifacts, threads, limits)?;
     if dry_run {
         // Only read: a cache folder that does not exist yet holds nothing.
         let store = artifacts.is_dir().then(|| Store::open_read_only(artifacts));
+        let mut first_of: std::collections::HashMap<Key, usize> = Default::default();
         for (k, r) in exp.runs.iter().enumerate() {
             let (p, keys) = pipeline_of(&r.config)?;
-            let state = store
-                .as_ref()
-                .map_or_else(|| "to compute".to_string(), |s| run_state(s, &p, &keys));
+            let last = keys.last().cloned().unwrap_or_else(|| Key(String::new()));
+            let state = match first_of.get(&last) {
+                Some(first) => format!("the same run as run {}", first + 1),
+                None => store
+                    .as_ref()
+                    .map_or_else(|| "to compute".to_string(), |s| run_state(s, &p, &keys)),
+            };
+            first_of.entry(last.clone()).or_insert(k);
             out!(
                 "run {}: {} (analysis {}): {state}",
                 k + 1,
                 r.describe(),
-                keys.last().map(|k| k.0.as_str()).unwrap_or("")
+                last.0
             );
         }
+        out!("{cost}");
         return Ok(());
     }
-    let store = open_store(artifacts)?;
     let threads = pool(threads)?;
+    let store = open_store(artifacts)?;
     let options = RunOptions {
         threads,
         lease: lease()?,
@@ -194,36 +219,114 @@ pub fn run_study(
     )))
 }
 
+/// What the runs of a study still to compute would cost, for `study --dry-run`.
+struct StudyCost {
+    /// Runs whose analysis the cache lacks, each distinct run once.
+    runs: usize,
+    /// Runs that are another run of the study (the same keys), computed once.
+    repeats: usize,
+    /// Impacts to compute among them.
+    impacts: usize,
+    /// Particle-steps of those impacts.
+    particle_steps: f64,
+    /// Their wall time at the measured throughput, s.
+    seconds: f64,
+    /// The threads the time is for.
+    threads: usize,
+    /// Every stage's output of the runs to compute, bytes.
+    disk: f64,
+}
+
+impl std::fmt::Display for StudyCost {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.runs == 0 {
+            return write!(f, "to compute: nothing, every run is in the cache");
+        }
+        write!(
+            f,
+            "to compute: {} run{} ({} impact{}, {:.2e} particle-steps): about {} on {} \
+             thread{} at the measured throughput, one run after another (estimate good to \
+             about a factor of two), and {} of outputs",
+            self.runs,
+            if self.runs == 1 { "" } else { "s" },
+            self.impacts,
+            if self.impacts == 1 { "" } else { "s" },
+            self.particle_steps,
+            crate::estimate::duration(self.seconds),
+            self.threads,
+            if self.threads == 1 { "" } else { "s" },
+            crate::estimate::size(self.disk)
+        )?;
+        if self.repeats > 0 {
+            write!(
+                f,
+                "; {} run{} repeat{} another run's keys and {} computed once",
+                self.repeats,
+                if self.repeats == 1 { "" } else { "s" },
+                if self.repeats == 1 { "s" } else { "" },
+                if self.repeats == 1 { "is" } else { "are" }
+            )?;
+        }
+        Ok(())
+    }
+}
+
 /// Refuse a study with a degenerate run, a run that exceeds the machine, or runs to
-/// compute that together need more disk than there is (see [`crate::resources`]).
+/// compute that together need more disk than there is (see [`crate::resources`]); what
+/// the runs to compute cost, each distinct run counted once.
 fn guard_study(
     exp: &Experiment,
     artifacts: &Path,
     threads: Option<usize>,
     limits: &LimitRequest,
-) -> Result<(), Failure> {
+) -> Result<StudyCost, Failure> {
     let bounds = limits.limits(artifacts)?;
     let threads = threads_or_cores(threads)?;
     let store = Store::open_read_only(artifacts);
-    let (mut disk, mut to_compute) = (0.0, 0);
+    let mut cost = StudyCost {
+        runs: 0,
+        repeats: 0,
+        impacts: 0,
+        particle_steps: 0.0,
+        seconds: 0.0,
+        threads,
+        disk: 0.0,
+    };
+    let mut seen = std::collections::HashSet::new();
+    let mut impacts_seen = std::collections::HashSet::new();
     for (k, r) in exp.runs.iter().enumerate() {
         let (p, keys) = pipeline_of(&r.config)?;
-        let cached = p
+        if !seen.insert(keys.clone()) {
+            cost.repeats += 1;
+            continue;
+        }
+        let lacking: Vec<&str> = p
             .stages
             .iter()
             .zip(&keys)
-            .all(|(s, k)| matches!(store.lookup(s.name(), k), Lookup::Valid(_)));
-        if cached {
+            .filter(|(s, k)| !matches!(store.lookup(s.name(), k), Lookup::Valid(_)))
+            .map(|(s, _)| s.name())
+            .collect();
+        if lacking.is_empty() {
             continue;
         }
         let label = PathBuf::from(format!("{} run {}", exp.file.display(), k + 1));
         let e = guarded_estimate(&r.config, &label, threads, &bounds, limits.ignore_limits)?;
-        disk += e.outputs;
-        to_compute += 1;
+        cost.runs += 1;
+        cost.disk += e.outputs;
+        let impact = p.stages.iter().position(|s| s.name() == "impact");
+        if let Some(i) = impact
+            && lacking.contains(&"impact")
+            && impacts_seen.insert(keys[i].clone())
+        {
+            cost.impacts += 1;
+            cost.particle_steps += e.mean_held * e.steps;
+            cost.seconds += e.seconds;
+        }
     }
-    match crate::resources::check_study(to_compute, disk, &bounds) {
+    match crate::resources::check_study(cost.runs, cost.disk, &bounds) {
         Err(r) if !limits.ignore_limits => Err(bad(format!("{}: {r}", exp.file.display()))),
-        _ => Ok(()),
+        _ => Ok(cost),
     }
 }
 

@@ -9,10 +9,10 @@ use crate::config::IntegratorName;
 use crate::config::experiment::{Experiment, plain};
 use crate::engine::stage::Breakdown;
 use crate::engine::store::read_manifest;
+use crate::io::csv_table::{Cell, CsvTable};
 use crate::io::netcdf_file::{dimension_lengths, global_attributes};
 use crate::io::results::{Column, write_results};
 use crate::io::schema::VarSpec;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Analysis results every summary carries, as (attribute stem, units); each gives a
@@ -268,33 +268,25 @@ impl Summary {
     /// for a failed run (its numbers empty) where and why it broke down.
     pub fn csv(&self) -> String {
         let columns = self.columns();
-        let mut out = String::new();
-        let case = self.has_cases().then(|| "case".to_string());
-        let header: Vec<&str> = case
-            .iter()
-            .chain(&self.parameters)
-            .chain(&columns)
-            .map(String::as_str)
-            .chain(["analysis", "failure"])
-            .collect();
-        let _ = writeln!(out, "{}", header.join(","));
+        let case = self.has_cases().then_some("case");
+        let header = case
+            .into_iter()
+            .chain(self.parameters.iter().map(String::as_str))
+            .chain(columns.iter().map(String::as_str))
+            .chain(["analysis", "failure"]);
+        let mut table = CsvTable::new(header);
         let values: Vec<Vec<f64>> = columns.iter().map(|c| self.column(c)).collect();
         for (k, r) in self.rows.iter().enumerate() {
-            let mut cells: Vec<String> = case.iter().map(|_| csv_text(&r.case)).collect();
-            cells.extend(r.values.iter().map(|v| csv_text(v)));
-            cells.extend(values.iter().map(|column| {
-                let v = column[k];
-                if v.is_nan() {
-                    String::new()
-                } else {
-                    format!("{v:e}")
-                }
-            }));
-            cells.push(csv_text(&r.analysis.display().to_string()));
-            cells.push(csv_text(&r.failure));
-            let _ = writeln!(out, "{}", cells.join(","));
+            let analysis = r.analysis.display().to_string();
+            let cells = case
+                .map(|_| Cell::Text(&r.case))
+                .into_iter()
+                .chain(r.values.iter().map(|v| Cell::Text(v)))
+                .chain(values.iter().map(|column| Cell::Number(column[k])))
+                .chain([Cell::Text(&analysis), Cell::Text(&r.failure)]);
+            table.row(cells);
         }
-        out
+        table.finish()
     }
 
     /// Write summary.csv and summary.nc into `dir`.
@@ -352,17 +344,6 @@ impl Summary {
     }
 }
 
-/// A CSV cell holding `text` as is: quoted where it has a comma, a quote or a line
-/// break (a breakdown's message may, and so does a swept list such as per-run
-/// snapshots, `[a, b]`).
-fn csv_text(text: &str) -> String {
-    if text.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_string()
-    }
-}
-
 /// CF units of a summary column.
 fn units_of(name: &str) -> &'static str {
     if name.starts_with("relaxation_length") {
@@ -416,7 +397,7 @@ mod tests {
         let csv = summary.csv();
         let row = csv.lines().nth(1).expect("one row");
         assert_eq!(
-            row, "500.0,\"[8e-10, 1.2e-9]\",2e0,artifacts/analysis/k/output.nc,",
+            row, "500.0,\"[8e-10, 1.2e-9]\",2,artifacts/analysis/k/output.nc,",
             "{csv}"
         );
     }

@@ -2,6 +2,7 @@
 //! limits as printed.
 
 use super::{Entry, KINDS, Limit, kind_index};
+use crate::io::csv_table::{Cell, CsvTable};
 use crate::io::results::{Column, write_results};
 use crate::io::schema::VarSpec;
 use std::fmt::Write as _;
@@ -58,37 +59,33 @@ fn limit_of(limits: &[Limit], scheme: &str) -> f64 {
 /// The table as CSV: one row per run, then the failed stage, material, the source and
 /// the diagnosis (quoted).
 pub fn csv(entries: &[Entry], limits: &[Limit]) -> String {
-    let mut out = String::from("case,scheme,outcome");
-    for (n, _, _) in NUMBERS {
-        out += ",";
-        out += n;
-    }
-    out += ",stage,material,source,message\n";
+    let header = ["case", "scheme", "outcome"]
+        .into_iter()
+        .chain(NUMBERS.iter().map(|(n, _, _)| *n))
+        .chain(["stage", "material", "source", "message"]);
+    let mut table = CsvTable::new(header);
     for e in entries {
-        let cells: Vec<String> = numbers(e, limit_of(limits, &e.scheme))
-            .iter()
-            .map(|v| {
-                if v.is_nan() {
-                    String::new()
-                } else {
-                    format!("{v}")
-                }
-            })
-            .collect();
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},\"{}\"",
-            e.case,
-            e.scheme,
-            e.outcome.kind,
-            cells.join(","),
-            e.outcome.stage,
-            e.outcome.material,
-            e.source.display(),
-            e.outcome.message.replace('"', "'")
-        );
+        let source = e.source.display().to_string();
+        let cells = [
+            Cell::Text(&e.case),
+            Cell::Text(&e.scheme),
+            Cell::Text(&e.outcome.kind),
+        ]
+        .into_iter()
+        .chain(
+            numbers(e, limit_of(limits, &e.scheme))
+                .into_iter()
+                .map(Cell::Number),
+        )
+        .chain([
+            Cell::Text(&e.outcome.stage),
+            Cell::Text(&e.outcome.material),
+            Cell::Text(&source),
+            Cell::Text(&e.outcome.message),
+        ]);
+        table.row(cells);
     }
-    out
+    table.finish()
 }
 
 /// The CFL limits as printed: one line per scheme.
