@@ -468,6 +468,57 @@ fn vtk_exports_every_snapshot_listed_in_the_pvd_with_its_time() {
             "{head}"
         );
     }
+    // VTK and meshio, as a ParaView or Python user opens them: every particle, the
+    // arrays by plain names with their units, the time and material ids as field data.
+    let files: Vec<std::path::PathBuf> = (0..times.len())
+        .map(|k| folder.join(format!("snapshot_{k:03}.vtu")))
+        .collect();
+    let paths: Vec<&Path> = files.iter().map(|p| p.as_path()).collect();
+    let read = common::python::run_reader("read_vtu.py", &paths);
+    let units = [
+        ("density", "kg m-3", 1),
+        ("pressure", "Pa", 1),
+        ("velocity", "m s-1", 3),
+        ("specific_internal_energy", "J kg-1", 1),
+        ("sound_speed", "m s-1", 1),
+        ("mass", "kg", 1),
+    ];
+    for (file, t) in files.iter().zip(&times) {
+        let seen = &read[file.to_str().unwrap()];
+        let vtk = &seen["vtk"];
+        assert_eq!(
+            (&vtk["points"], &vtk["cells"]),
+            (&4320.into(), &4320.into()),
+            "{seen}"
+        );
+        for (name, unit, components) in units {
+            assert_eq!(vtk["arrays"][name]["units"], unit, "{name}: {seen}");
+            assert_eq!(vtk["arrays"][name]["components"], components, "{name}");
+        }
+        assert!(vtk["arrays"]["material"]["units"].is_null(), "{seen}");
+        assert_eq!(
+            vtk["arrays"]["material"]["range"],
+            serde_json::json!([0.0, 1.0])
+        );
+        assert_eq!(vtk["field"]["TimeValue"].as_f64(), Some(*t), "{seen}");
+        assert_eq!(vtk["field"]["material_water"], 0, "{seen}");
+        assert_eq!(vtk["field"]["material_gold"], 1, "{seen}");
+        let meshio = &seen["meshio"];
+        assert_eq!(meshio["points"], 4320, "{seen}");
+        assert_eq!(
+            meshio["arrays"],
+            serde_json::json!([
+                "density",
+                "mass",
+                "material",
+                "pressure",
+                "sound_speed",
+                "specific_internal_energy",
+                "velocity"
+            ])
+        );
+        assert_eq!(meshio["field"]["material_gold"], 1, "{seen}");
+    }
     // Exported again elsewhere: the same bytes.
     let (code, _, err) = mesoshock(dir.path(), &["vtk", "--out", "again"]);
     assert_eq!(code, 0, "{err}");

@@ -48,6 +48,14 @@ impl Values {
         }
     }
 
+    /// Bytes of one value.
+    fn item_bytes(&self) -> usize {
+        match self {
+            Values::Float64 { .. } => 8,
+            Values::Int32(_) => 4,
+        }
+    }
+
     /// VTK's name of the value type.
     fn vtk_type(&self) -> &'static str {
         match self {
@@ -69,12 +77,16 @@ impl Values {
     }
 }
 
-/// A named point-data array; the name is what ParaView's colour menu shows, so it
-/// carries the unit, e.g. "pressure (Pa)".
+/// A named point-data array. The name is a plain identifier (`pressure`), as a script
+/// or a ParaView calculator refers to it; the unit goes beside it, as VTK's
+/// UNITS_LABEL of the array (which ParaView shows by its colour bar) and as a row of
+/// the file's `units` field data.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointArray {
-    /// Array name, unit included.
+    /// Array name: letters, digits and underscores.
     pub name: String,
+    /// Its unit (UDUNITS, as in the NetCDF files); empty for a number without one.
+    pub units: String,
     /// Its values.
     pub values: Values,
 }
@@ -89,6 +101,9 @@ pub struct ParticleSet {
     pub points: Vec<[f64; 3]>,
     /// Point data, in the order ParaView lists them.
     pub arrays: Vec<PointArray>,
+    /// Named integers written as one-value Int32 arrays of the field data, such as
+    /// `material_gold` = 1: which id of an integer array means what.
+    pub ids: Vec<(String, i32)>,
     /// Written as an XML comment at the top (provenance: program, stage, key); any
     /// "--" in it, which XML forbids there, becomes "- -".
     pub comment: String,
@@ -141,6 +156,17 @@ impl Appended {
 pub fn vtu_bytes(set: &ParticleSet) -> Result<Vec<u8>, String> {
     let n = set.points.len();
     for a in &set.arrays {
+        if a.name.is_empty()
+            || !a
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
+            return Err(format!(
+                "VTK array '{}': a name is letters, digits and underscores",
+                a.name
+            ));
+        }
         let c = a.values.components();
         if c == 0 || a.values.len() != n * c {
             return Err(format!(
@@ -170,23 +196,41 @@ pub fn vtu_bytes(set: &ParticleSet) -> Result<Vec<u8>, String> {
     line(format!(
         r#"      <DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="appended" offset="{offset}"/>"#
     ));
+    // The ids' blocks go after every other (meshio renumbers offsets as it reads and
+    // mistakes a small early block's new offset for a later block's).
+    let mut tail = 16 + (n * 24 + 8) + 2 * (n * 8 + 8) + (n + 8);
+    for a in &set.arrays {
+        tail += 8 + a.values.len() * a.values.item_bytes();
+    }
+    let id_offsets: Vec<usize> = (0..set.ids.len()).map(|k| tail + 12 * k).collect();
+    for ((name, _), offset) in set.ids.iter().zip(&id_offsets) {
+        line(format!(
+            r#"      <DataArray type="Int32" Name="{}" NumberOfTuples="1" format="appended" offset="{offset}"/>"#,
+            escape(name)
+        ));
+    }
     line("    </FieldData>".into());
     line(format!(
         r#"    <Piece NumberOfPoints="{n}" NumberOfCells="{n}">"#
     ));
     line("      <PointData>".into());
     for a in &set.arrays {
-        let size = match a.values {
-            Values::Float64 { .. } => 8,
-            Values::Int32(_) => 4,
-        };
-        let offset = data.block(a.values.len() * size, |b| a.values.put_bytes(b));
-        line(format!(
-            r#"        <DataArray type="{}" Name="{}" NumberOfComponents="{}" format="appended" offset="{offset}"/>"#,
+        let bytes = a.values.len() * a.values.item_bytes();
+        let offset = data.block(bytes, |b| a.values.put_bytes(b));
+        let head = format!(
+            r#"        <DataArray type="{}" Name="{}" NumberOfComponents="{}" format="appended" offset="{offset}""#,
             a.values.vtk_type(),
-            escape(&a.name),
+            a.name,
             a.values.components()
-        ));
+        );
+        if a.units.is_empty() {
+            line(format!("{head}/>"));
+        } else {
+            line(format!(
+                r#"{head}><InformationKey name="UNITS_LABEL" location="vtkDataArray">{}</InformationKey></DataArray>"#,
+                escape(&a.units)
+            ));
+        }
     }
     line("      </PointData>".into());
     line("      <Points>".into());
@@ -217,6 +261,10 @@ pub fn vtu_bytes(set: &ParticleSet) -> Result<Vec<u8>, String> {
         r#"        <DataArray type="UInt8" Name="types" format="appended" offset="{offset}"/>"#
     ));
     line("      </Cells>".into());
+    for ((_, id), want) in set.ids.iter().zip(&id_offsets) {
+        let offset = data.block(4, |b| b.extend_from_slice(&id.to_le_bytes()));
+        debug_assert_eq!(offset, *want, "the ids' blocks come last");
+    }
     line("    </Piece>".into());
     line("  </UnstructuredGrid>".into());
     xml.push_str("  <AppendedData encoding=\"raw\">\n   _");
@@ -267,14 +315,16 @@ mod tests {
             points: vec![[0.0, 0.0, 0.0], [1e-7, -2.5e-8, 0.0], [2e-7, 0.1, 3.0]],
             arrays: vec![
                 PointArray {
-                    name: "density (kg m-3)".into(),
+                    name: "density".into(),
+                    units: "kg m-3".into(),
                     values: Values::Float64 {
                         components: 1,
                         data: vec![1000.0, 19320.0, 1_000.000_000_000_1],
                     },
                 },
                 PointArray {
-                    name: "velocity (m s-1)".into(),
+                    name: "velocity".into(),
+                    units: "m s-1".into(),
                     values: Values::Float64 {
                         components: 3,
                         data: vec![
@@ -291,10 +341,12 @@ mod tests {
                     },
                 },
                 PointArray {
-                    name: "material (0 water, 1 gold & \"more\")".into(),
+                    name: "material".into(),
+                    units: String::new(),
                     values: Values::Int32(vec![0, 1, 0]),
                 },
             ],
+            ids: vec![("material_water".into(), 0), ("material_gold".into(), 1)],
             comment: "test -- set".into(),
         }
     }
@@ -342,15 +394,15 @@ mod tests {
         let points: usize = attr(piece, "NumberOfPoints").parse().unwrap();
         let cells: usize = attr(piece, "NumberOfCells").parse().unwrap();
         let mut arrays = vec![];
-        let mut end = 0;
+        let mut blocks = vec![];
         for tag in header.split("<DataArray").skip(1) {
-            let tag = &tag[..tag.find("/>").unwrap()];
+            let tag = tag[..tag.find('>').unwrap()].trim_end_matches('/');
             assert_eq!(attr(tag, "format"), "appended");
             let offset: usize = attr(tag, "offset").parse().unwrap();
-            assert_eq!(offset, end, "blocks follow each other");
             let len = u64::from_le_bytes(data[offset..offset + 8].try_into().unwrap()) as usize;
             let name = attr(tag, "Name").to_string();
-            let components = if name == "TimeValue" {
+            let field = tag.contains("NumberOfTuples");
+            let components = if field {
                 assert_eq!(attr(tag, "NumberOfTuples"), "1");
                 1
             } else if tag.contains("NumberOfComponents") {
@@ -365,7 +417,7 @@ mod tests {
                 "UInt8" => 1,
                 other => panic!("type {other}"),
             };
-            let tuples = if name == "TimeValue" { 1 } else { points };
+            let tuples = if field { 1 } else { points };
             assert_eq!(len, tuples * components * size, "byte count of {name}");
             arrays.push(Parsed {
                 vtk_type,
@@ -373,7 +425,13 @@ mod tests {
                 components,
                 bytes: data[offset + 8..offset + 8 + len].to_vec(),
             });
-            end = offset + 8 + len;
+            blocks.push((offset, offset + 8 + len));
+        }
+        blocks.sort();
+        let mut end = 0;
+        for (start, stop) in blocks {
+            assert_eq!(start, end, "blocks follow each other");
+            end = stop;
         }
         assert_eq!(end, data.len(), "the blocks fill the appended data");
         (points, cells, arrays)
@@ -402,9 +460,11 @@ mod tests {
             names,
             [
                 "TimeValue",
-                "density (kg m-3)",
-                "velocity (m s-1)",
-                "material (0 water, 1 gold &amp; &quot;more&quot;)",
+                "material_water",
+                "material_gold",
+                "density",
+                "velocity",
+                "material",
                 "Points",
                 "connectivity",
                 "offsets",
@@ -412,6 +472,9 @@ mod tests {
             ]
         );
         assert_eq!(f64s(&arrays[0].bytes), [set.time]);
+        assert_eq!(arrays[1].bytes, 0i32.to_le_bytes());
+        assert_eq!(arrays[2].bytes, 1i32.to_le_bytes());
+        let arrays = &arrays[2..];
         for (a, want) in arrays[1..4].iter().zip(&set.arrays) {
             assert_eq!(a.vtk_type, want.values.vtk_type());
             assert_eq!(a.components, want.values.components());
@@ -441,6 +504,19 @@ mod tests {
         assert_eq!(arrays[7].bytes, [VTK_VERTEX; 3]);
         let header = String::from_utf8_lossy(&file[..200]);
         assert!(header.contains("<!-- test - - set -->"), "{header}");
+        let text = String::from_utf8_lossy(&file);
+        assert!(
+            text.contains(r#"Name="density" NumberOfComponents="1" format="appended" offset="16"><InformationKey name="UNITS_LABEL" location="vtkDataArray">kg m-3</InformationKey></DataArray>"#),
+            "{text}"
+        );
+        let material = text
+            .lines()
+            .find(|l| l.contains(r#"Name="material""#))
+            .unwrap();
+        assert!(
+            material.ends_with("/>"),
+            "an array without a unit has no UNITS_LABEL: {material}"
+        );
     }
 
     #[test]
@@ -476,10 +552,11 @@ mod tests {
             data: vec![0.0; 8],
         };
         let e = vtu_bytes(&set).unwrap_err();
-        assert!(
-            e.contains("velocity (m s-1)': 8 values for 3 particles"),
-            "{e}"
-        );
+        assert!(e.contains("velocity': 8 values for 3 particles"), "{e}");
+        let mut set = tiny();
+        set.arrays[0].name = "density (kg m-3)".into();
+        let e = vtu_bytes(&set).unwrap_err();
+        assert!(e.contains("letters, digits and underscores"), "{e}");
     }
 
     #[test]

@@ -40,14 +40,11 @@ const INTERNAL_ENERGY: VarSpec<'static> = VarSpec {
     long_name: "specific internal energy (total minus kinetic)",
 };
 
-/// "name (units)": the array name ParaView shows.
-fn label(spec: &VarSpec, units: &str) -> String {
-    format!("{} ({units})", spec.name)
-}
-
+/// A scalar array named as the NetCDF variable it comes from, with its unit.
 fn scalars(spec: &VarSpec, units: &str, data: Vec<f64>) -> PointArray {
     PointArray {
-        name: label(spec, units),
+        name: spec.name.to_string(),
+        units: units.to_string(),
         values: Values::Float64 {
             components: 1,
             data,
@@ -63,8 +60,8 @@ fn pad<const D: usize>(v: &crate::sph::Vector<D>) -> [f64; 3] {
 }
 
 /// The VTK particle set of `state`: points padded to 3D, then density, pressure,
-/// velocity, specific internal energy, sound speed, mass and material (its name says
-/// which id is which). An EOS that has no state at a particle's (rho, e) is an error
+/// velocity, specific internal energy, sound speed, mass and material (the field data's
+/// `material_<name>` says which id is which material). An EOS that has no state at a particle's (rho, e) is an error
 /// naming the particle: a stored state always has one, so it means a corrupt file or
 /// the wrong materials.
 pub fn particle_set<const D: usize>(
@@ -94,11 +91,9 @@ pub fn particle_set<const D: usize>(
     }
     // Mass is per unit area in 1D and per unit length in 2D.
     let mass_units = ["kg m-2", "kg m-1", "kg"][D - 1];
-    let ids: Vec<String> = materials
-        .0
-        .iter()
-        .enumerate()
-        .map(|(k, m)| format!("{k} {}", m.name))
+    let ids: Vec<(String, i32)> = (0..)
+        .zip(&materials.0)
+        .map(|(k, m)| (format!("material_{}", m.name), k))
         .collect();
     Ok(ParticleSet {
         time: state.t,
@@ -107,7 +102,8 @@ pub fn particle_set<const D: usize>(
             scalars(&schema::DENSITY, schema::DENSITY.units, p.rho.clone()),
             scalars(&PRESSURE, PRESSURE.units, pressure),
             PointArray {
-                name: label(&schema::VELOCITY, schema::VELOCITY.units),
+                name: schema::VELOCITY.name.to_string(),
+                units: schema::VELOCITY.units.to_string(),
                 values: Values::Float64 {
                     components: 3,
                     data: p.v.iter().flat_map(pad).collect(),
@@ -117,10 +113,12 @@ pub fn particle_set<const D: usize>(
             scalars(&SOUND_SPEED, SOUND_SPEED.units, sound),
             scalars(&schema::MASS, mass_units, p.m.clone()),
             PointArray {
-                name: format!("{} ({})", schema::MATERIAL.name, ids.join(", ")),
+                name: schema::MATERIAL.name.to_string(),
+                units: String::new(),
                 values: Values::Int32(p.material.iter().map(|&m| i32::from(m)).collect()),
             },
         ],
+        ids,
         comment: comment.to_string(),
     })
 }
@@ -227,7 +225,7 @@ mod tests {
             .eos
             .state(1300.0, s.particles.internal_energy(0))
             .unwrap();
-        match get("pressure (Pa)") {
+        match get("pressure") {
             Values::Float64 { data, .. } => {
                 assert_eq!(data[0], eos.p);
                 assert!(eos.p > 1e8, "compressed water: {}", eos.p);
@@ -236,20 +234,37 @@ mod tests {
             other => panic!("{other:?}"),
         }
         assert_eq!(
-            get("velocity (m s-1)"),
+            get("velocity"),
             Values::Float64 {
                 components: 3,
                 data: vec![-1500.0, 3.0, 0.0, 0.0, 0.0, 0.0]
             }
         );
+        let units = |name: &str| {
+            set.arrays
+                .iter()
+                .find(|a| a.name == name)
+                .unwrap()
+                .units
+                .clone()
+        };
+        assert_eq!(units("mass"), "kg m-1", "mass per unit length in 2D");
+        assert_eq!(units("pressure"), "Pa");
         assert_eq!(
-            get("mass (kg m-1)"),
+            get("mass"),
             Values::Float64 {
                 components: 1,
                 data: vec![1e-9, 2e-8]
             }
         );
-        assert_eq!(get("material (0 water, 1 gold)"), Values::Int32(vec![0, 1]));
+        assert_eq!(get("material"), Values::Int32(vec![0, 1]));
+        assert_eq!(
+            set.ids,
+            [
+                ("material_water".to_string(), 0),
+                ("material_gold".to_string(), 1)
+            ]
+        );
     }
 
     #[test]

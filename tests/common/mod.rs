@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod process;
+pub mod python;
 pub mod spheres;
 
 use mesoshock::physics::exact_riemann::{GasState, l1_error, sod};
