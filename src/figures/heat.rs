@@ -23,6 +23,9 @@ pub struct Map {
     pub values: Vec<f64>,
     /// Colour bar description (quantity and unit).
     pub colour_label: String,
+    /// A logarithmic colour scale (cells <= 0 grey), for a quantity whose interesting
+    /// changes are small beside its range: density across water and gold.
+    pub log_colour: bool,
 }
 
 /// Writes `stem.png` and `stem.svg`: `maps` stacked top to bottom, all with the axis
@@ -38,6 +41,30 @@ pub fn maps(
     x_label: &str,
     y_label: &str,
     maps: &[Map],
+) -> Result<(), String> {
+    draw_maps(stem, title, x_label, y_label, maps, false)
+}
+
+/// As [`maps`], with one unit of x as long as one unit of y on the page (each panel as
+/// tall as its extents ask, between 60 and 600 pixels of plot), so that a sphere in a
+/// slice looks round.
+pub fn maps_equal_aspect(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    maps: &[Map],
+) -> Result<(), String> {
+    draw_maps(stem, title, x_label, y_label, maps, true)
+}
+
+fn draw_maps(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    maps: &[Map],
+    equal_aspect: bool,
 ) -> Result<(), String> {
     let fail = |msg: String| format!("{}.png/.svg: {msg}", stem.display());
     if maps.is_empty() {
@@ -63,9 +90,16 @@ pub fn maps(
         x_label,
         y_label,
         maps,
+        equal_aspect,
     };
     super::write_both(stem, &figure)
 }
+
+/// Where the plot area of a map sits inside its panel: the main part's margins and
+/// label areas, so that a panel's height can be chosen for a given plot height.
+const PLOT_WIDTH: u32 = WIDTH - BAR_WIDTH - 10 - 20 - Y_LABEL_AREA;
+/// A panel's height beyond its plot area: caption, margins, x label area.
+const PANEL_FRAME: u32 = super::CAPTION_HEIGHT + 4 + 6 + 58;
 
 /// Most cells drawn along x and along y; finer grids are block-averaged.
 const MAX_CELLS: (usize, usize) = (500, 250);
@@ -106,19 +140,45 @@ struct MapFigure<'a> {
     x_label: &'a str,
     y_label: &'a str,
     maps: &'a [Map],
+    equal_aspect: bool,
+}
+
+impl MapFigure<'_> {
+    /// Each panel's height: [`PANEL_HEIGHT`], or with equal aspect the plot height its
+    /// drawn extents ask for plus the frame.
+    fn panel_heights(&self) -> Vec<u32> {
+        let columns = finite_columns(self.maps);
+        self.maps
+            .iter()
+            .map(|m| {
+                if !self.equal_aspect {
+                    return PANEL_HEIGHT;
+                }
+                let grid = Grid::new(&crop(m, columns.clone()));
+                let extent = |e: &[f64]| e[e.len() - 1] - e[0];
+                let ratio = extent(&grid.y_edges) / extent(&grid.x_edges);
+                let plot = (f64::from(PLOT_WIDTH) * ratio).round().clamp(60.0, 600.0);
+                plot as u32 + PANEL_FRAME
+            })
+            .collect()
+    }
 }
 
 impl Figure for MapFigure<'_> {
     fn size(&self) -> (u32, u32) {
-        (WIDTH, TITLE_HEIGHT + PANEL_HEIGHT * self.maps.len() as u32)
+        (
+            WIDTH,
+            TITLE_HEIGHT + self.panel_heights().iter().sum::<u32>(),
+        )
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let area = titled(root, self.title)?;
-        let parts = area.split_evenly((self.maps.len(), 1));
+        let mut rest = titled(root, self.title)?;
         let columns = finite_columns(self.maps);
-        for (map, part) in self.maps.iter().zip(&parts) {
-            self.draw_map(part, &crop(map, columns.clone()))?;
+        for (map, height) in self.maps.iter().zip(self.panel_heights()) {
+            let (part, below) = rest.split_vertically(height);
+            self.draw_map(&part, &crop(map, columns.clone()))?;
+            rest = below;
         }
         root.present().map_err(text)
     }
@@ -165,6 +225,7 @@ fn crop(map: &Map, columns: std::ops::Range<usize>) -> Map {
             })
             .collect(),
         colour_label: map.colour_label.clone(),
+        log_colour: map.log_colour,
     }
 }
 
@@ -176,12 +237,26 @@ impl MapFigure<'_> {
         map: &Map,
     ) -> Result<(), String> {
         let grid = Grid::new(map);
-        let range = finite_range(map.values.iter().copied());
-        let (lo, hi) = range.unwrap_or((0.0, 1.0));
-        let (lo, hi) = widen(lo, hi);
+        let log = map.log_colour;
+        let shown = |v: f64| v.is_finite() && (!log || v > 0.0);
+        let range = finite_range(map.values.iter().copied().filter(|&v| shown(v)));
+        let (lo, hi) = range.unwrap_or((1.0, 10.0));
+        let (lo, hi) = if log {
+            (lo, if hi > lo { hi } else { lo * 1.01 })
+        } else {
+            widen(lo, hi)
+        };
+        // Where a value falls on the colour scale, 0 at lo and 1 at hi.
+        let scale = |v: f64| {
+            if log {
+                (v / lo).ln() / (hi / lo).ln()
+            } else {
+                (v - lo) / (hi - lo)
+            }
+        };
         let level = |v: f64| {
-            let t = (v - lo) / (hi - lo);
-            v.is_finite().then(|| {
+            let t = scale(v);
+            shown(v).then(|| {
                 (t * (LEVELS - 1) as f64)
                     .round()
                     .clamp(0.0, (LEVELS - 1) as f64) as usize
@@ -246,34 +321,62 @@ impl MapFigure<'_> {
         }
         chart.draw_series(cells).map_err(text)?;
 
-        let bar_ticks = Ticks::new(&(lo..hi), false);
+        let bar_ticks = Ticks::new(&(lo..hi), log);
         let bar_tick = |v: &f64| bar_ticks.label(*v);
-        let mut bar_chart = ChartBuilder::on(&bar)
-            .margin_left(6)
-            .margin_right(10)
-            .margin_top(4)
-            .margin_bottom(6)
-            .x_label_area_size(58)
-            .set_label_area_size(LabelAreaPosition::Right, 75)
-            .build_cartesian_2d(0.0..1.0, lo..hi)
-            .map_err(text)?;
-        bar_chart
-            .configure_mesh()
-            .disable_mesh()
-            .disable_x_axis()
-            .y_label_formatter(&bar_tick)
-            .label_style((FONT, 15))
-            .axis_desc_style((FONT, 18))
-            .y_desc(&map.colour_label)
-            .draw()
-            .map_err(text)?;
-        let step = (hi - lo) / LEVELS as f64;
-        bar_chart
-            .draw_series(colours.iter().enumerate().map(|(i, c)| {
-                let y0 = lo + step * i as f64;
-                Rectangle::new([(0.0, y0), (1.0, y0 + step)], c.filled())
-            }))
-            .map_err(text)?;
+        let bar_area = |builder: &mut ChartBuilder<'_, '_, DB>| {
+            builder
+                .margin_left(6)
+                .margin_right(10)
+                .margin_top(4)
+                .margin_bottom(6)
+                .x_label_area_size(58)
+                .set_label_area_size(LabelAreaPosition::Right, 75);
+        };
+        // The bar's cells, each LEVELS-th of the scale, from lo up.
+        let at = |i: usize| {
+            let t = i as f64 / LEVELS as f64;
+            if log {
+                lo * (hi / lo).powf(t)
+            } else {
+                lo + (hi - lo) * t
+            }
+        };
+        let cells = colours
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Rectangle::new([(0.0, at(i)), (1.0, at(i + 1))], c.filled()));
+        let mut builder = ChartBuilder::on(&bar);
+        bar_area(&mut builder);
+        if log {
+            let mut bar_chart = builder
+                .build_cartesian_2d(0.0..1.0, (lo..hi).log_scale())
+                .map_err(text)?;
+            bar_chart
+                .configure_mesh()
+                .disable_mesh()
+                .disable_x_axis()
+                .y_labels(4)
+                .y_label_formatter(&bar_tick)
+                .label_style((FONT, 15))
+                .axis_desc_style((FONT, 18))
+                .y_desc(&map.colour_label)
+                .draw()
+                .map_err(text)?;
+            bar_chart.draw_series(cells).map_err(text)?;
+        } else {
+            let mut bar_chart = builder.build_cartesian_2d(0.0..1.0, lo..hi).map_err(text)?;
+            bar_chart
+                .configure_mesh()
+                .disable_mesh()
+                .disable_x_axis()
+                .y_label_formatter(&bar_tick)
+                .label_style((FONT, 15))
+                .axis_desc_style((FONT, 18))
+                .y_desc(&map.colour_label)
+                .draw()
+                .map_err(text)?;
+            bar_chart.draw_series(cells).map_err(text)?;
+        }
         Ok(())
     }
 }

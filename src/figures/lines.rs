@@ -24,6 +24,9 @@ pub struct Series {
     /// Points that are only lower bounds (a relaxation length whose zone still fills
     /// the shocked region), drawn as open circles; empty when none is.
     pub lower_bounds: Vec<bool>,
+    /// Its colour (r, g, b), where the line stands for something that keeps one colour
+    /// across panels and figures (a phase); none takes the next of the panel's cycle.
+    pub colour: Option<(u8, u8, u8)>,
 }
 
 /// One panel of a line figure: its own y axis and legend, the figure's x axis.
@@ -235,7 +238,9 @@ impl PanelDraw<'_> {
         mesh.draw().map_err(text)?;
 
         for (k, series) in self.panel.series.iter().enumerate() {
-            let colour = COLOURS[k % COLOURS.len()];
+            let colour = series
+                .colour
+                .map_or(COLOURS[k % COLOURS.len()], |(r, g, b)| RGBColor(r, g, b));
             let line = colour.stroke_width(2);
             let runs = runs(series, log_x, log_y);
             let label = if runs.is_empty() {
@@ -445,6 +450,7 @@ mod tests {
                 x: (0..y.len()).map(|i| i as f64).collect(),
                 y: y.to_vec(),
                 lower_bounds: vec![],
+                colour: None,
             }],
             log_y: false,
         }

@@ -10,7 +10,8 @@
 //!   panic: NaN (and, on log axes, values <= 0) break a line or paint a cell grey, and an
 //!   all-NaN or empty series or map is drawn as "(no data)" in the legend or caption.
 //!
-//! Entry points: [`line_panels`], [`line_panels_with`], [`maps`] and [`outcome_maps`].
+//! Entry points: [`line_panels`], [`line_panels_with`], [`maps`], [`maps_equal_aspect`]
+//! and [`outcome_maps`].
 
 mod heat;
 mod lines;
@@ -28,7 +29,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-pub use heat::{Map, maps};
+pub use heat::{Map, maps, maps_equal_aspect};
 pub use lines::{LineOptions, Panel, Series, line_panels, line_panels_with};
 pub use outcomes::{Category, OutcomePanel, outcome_maps};
 

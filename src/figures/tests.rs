@@ -42,6 +42,7 @@ fn series(label: &str, x: &[f64], f: impl Fn(f64) -> f64) -> Series {
         x: x.to_vec(),
         y: x.iter().map(|&x| f(x)).collect(),
         lower_bounds: vec![],
+        colour: None,
     }
 }
 
@@ -94,6 +95,7 @@ fn log_log_sweep_with_markers() {
             Series {
                 // The last two points only lower bounds: drawn as open circles.
                 lower_bounds: vec![false, false, false, true, true],
+                colour: None,
                 ..series("first order", &cost, |c| 10.0 / c)
             },
         ],
@@ -142,6 +144,7 @@ fn nan_gaps_all_nan_and_empty_series() {
         x: vec![],
         y: vec![],
         lower_bounds: vec![],
+        colour: None,
     };
     let linear = Panel {
         y_label: "signal".into(),
@@ -187,6 +190,7 @@ fn stacked_maps_with_nan_cells() {
         y: t,
         values: p,
         colour_label: "pressure [Pa]".into(),
+        log_colour: false,
     };
     let ny = 50;
     let y: Vec<f64> = (0..ny).map(|i| (i as f64 + 0.5) * 1e-5).collect();
@@ -207,6 +211,7 @@ fn stacked_maps_with_nan_cells() {
         y,
         values: rho,
         colour_label: "density [kg/m3]".into(),
+        log_colour: false,
     };
     maps(&stem, "Shock maps", "x [m]", "t or y [m, s]", &[xt, slice]).unwrap();
     check(
@@ -233,6 +238,7 @@ fn degenerate_maps_and_fine_grids() {
         y: vec![0.0, 1.0],
         values: vec![f64::NAN; 6],
         colour_label: "nothing".into(),
+        log_colour: false,
     };
     let one_cell = Map {
         title: "one cell".into(),
@@ -240,6 +246,7 @@ fn degenerate_maps_and_fine_grids() {
         y: vec![7.0],
         values: vec![3.0],
         colour_label: "constant".into(),
+        log_colour: false,
     };
     // Finer than the picture in both directions: drawn block-averaged.
     let (nx, ny) = (3000, 700);
@@ -251,6 +258,7 @@ fn degenerate_maps_and_fine_grids() {
             .map(|i| f64::from(i % nx).sin() + f64::from(i / nx) / 100.0)
             .collect(),
         colour_label: "wiggle".into(),
+        log_colour: false,
     };
     maps(&stem, "Odd maps", "x", "y", &[all_nan, one_cell, fine]).unwrap();
     check(
@@ -274,6 +282,7 @@ fn bad_input_is_an_error_naming_the_file() {
             x: vec![1.0, 2.0],
             y: vec![1.0],
             lower_bounds: vec![],
+            colour: None,
         }],
         log_y: false,
     };
@@ -286,6 +295,7 @@ fn bad_input_is_an_error_naming_the_file() {
         y: vec![0.0, 1.0],
         values: vec![1.0; 3],
         colour_label: String::new(),
+        log_colour: false,
     };
     let e = maps(&stem, "Bad", "x", "y", &[map]).unwrap_err();
     assert!(e.contains("bad.png") && e.contains("wrong size"), "{e}");

@@ -12,6 +12,7 @@ use super::sweep::Summary;
 use crate::config::PipelineConfig;
 use crate::figures::{
     LineOptions, Map, Panel, Series, finite_range, line_panels, line_panels_with, maps,
+    maps_equal_aspect,
 };
 use crate::io::netcdf_file::{read_column, read_number};
 use crate::io::particle_states::read_snapshot;
@@ -33,12 +34,35 @@ pub struct Sources<'a> {
     pub analysis: &'a Path,
 }
 
+/// The mixture's colour in every figure (dark grey).
+const MIXTURE: (u8, u8, u8) = (40, 40, 40);
+/// The fluid's colour in every figure (blue).
+const FLUID: (u8, u8, u8) = (31, 119, 180);
+/// The metal's colour in every figure (gold).
+const METAL: (u8, u8, u8) = (214, 140, 0);
+/// Colours of the slip thresholds, none a phase's.
+const THRESHOLDS: [(u8, u8, u8); 4] = [
+    (44, 160, 44),
+    (214, 39, 40),
+    (148, 103, 189),
+    (23, 190, 207),
+];
+
+/// A line in its phase's colour.
+fn phase(label: &str, x: &[f64], y: &[f64], scale: f64, colour: (u8, u8, u8)) -> Series {
+    Series {
+        colour: Some(colour),
+        ..series(label, x, y, scale)
+    }
+}
+
 fn series(label: &str, x: &[f64], y: &[f64], scale: f64) -> Series {
     Series {
         label: label.into(),
         x: x.to_vec(),
         y: y.iter().map(|v| v * scale).collect(),
         lower_bounds: vec![],
+        colour: None,
     }
 }
 
@@ -117,27 +141,46 @@ fn profiles(
             Panel {
                 y_label: "pressure (GPa)".into(),
                 series: vec![
-                    series("mixture", &x, set.field("pressure_mixture", k), 1e-9),
-                    series("fluid", &x, set.field("pressure_fluid", k), 1e-9),
-                    series("metal", &x, set.field("pressure_metal", k), 1e-9),
+                    phase(
+                        "mixture",
+                        &x,
+                        set.field("pressure_mixture", k),
+                        1e-9,
+                        MIXTURE,
+                    ),
+                    phase("fluid", &x, set.field("pressure_fluid", k), 1e-9, FLUID),
+                    phase("metal", &x, set.field("pressure_metal", k), 1e-9, METAL),
                 ],
                 log_y: false,
             },
             Panel {
-                y_label: "u_x (m/s)".into(),
-                series: vec![series(
+                y_label: "x velocity (m/s)".into(),
+                series: vec![phase(
                     "mixture",
                     &x,
                     set.field("velocity_x_mixture", k),
                     1.0,
+                    MIXTURE,
                 )],
                 log_y: false,
             },
             Panel {
                 y_label: "volume fraction".into(),
                 series: vec![
-                    series("fluid", &x, set.field("volume_fraction_fluid", k), 1.0),
-                    series("metal", &x, set.field("volume_fraction_metal", k), 1.0),
+                    phase(
+                        "fluid",
+                        &x,
+                        set.field("volume_fraction_fluid", k),
+                        1.0,
+                        FLUID,
+                    ),
+                    phase(
+                        "metal",
+                        &x,
+                        set.field("volume_fraction_metal", k),
+                        1.0,
+                        METAL,
+                    ),
                 ],
                 log_y: false,
             },
@@ -171,16 +214,37 @@ fn phase_velocities(
         set.field("velocity_x_fluid", k),
         set.field("velocity_x_metal", k),
     );
-    let slip: Vec<f64> = uf.iter().zip(um).map(|(a, b)| (a - b).abs() / v0).collect();
+    // The slip axis spans what the zone is read from: down to a twentieth of the
+    // smallest threshold; less (round-off ahead of the front) is drawn on that floor.
+    let smallest = c
+        .analysis
+        .thresholds
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let floor = if smallest.is_finite() {
+        smallest / 20.0
+    } else {
+        1e-3
+    };
+    let slip: Vec<f64> = uf
+        .iter()
+        .zip(um)
+        .map(|(a, b)| {
+            let s = (a - b).abs() / v0;
+            if s.is_nan() { s } else { s.max(floor) }
+        })
+        .collect();
     let measured = x.iter().zip(&slip).filter(|(_, s)| s.is_finite());
     let (lo, hi) = finite_range(measured.map(|(&x, _)| x)).unwrap_or((x[0], x[x.len() - 1]));
-    let mut slip_series = vec![series("|u_f - u_M| / v0", &x, &slip, 1.0)];
-    for thr in &c.analysis.thresholds {
+    let mut slip_series = vec![phase("|u_fluid − u_metal| / v0", &x, &slip, 1.0, MIXTURE)];
+    for (k, thr) in c.analysis.thresholds.iter().enumerate() {
         slip_series.push(Series {
             label: format!("threshold {thr}"),
             x: vec![lo, hi],
             y: vec![*thr, *thr],
             lower_bounds: vec![],
+            colour: Some(THRESHOLDS[k % THRESHOLDS.len()]),
         });
     }
     line_panels(
@@ -193,15 +257,15 @@ fn phase_velocities(
         "x / D",
         &[
             Panel {
-                y_label: "u_x (m/s)".into(),
+                y_label: "x velocity (m/s)".into(),
                 series: vec![
-                    series("u_f (fluid)", &x, uf, 1.0),
-                    series("u_M (metal)", &x, um, 1.0),
+                    phase("fluid", &x, uf, 1.0, FLUID),
+                    phase("metal", &x, um, 1.0, METAL),
                 ],
                 log_y: false,
             },
             Panel {
-                y_label: "slip / v0".into(),
+                y_label: format!("slip / v0 (floor {floor:.0e})"),
                 series: slip_series,
                 log_y: true,
             },
@@ -227,6 +291,7 @@ fn x_t(c: &PipelineConfig, src: &Sources, set: &ProfileSet, stem: &Path) -> Resu
             .flat_map(|k| xt.field(field, k).iter().map(move |v| v * scale))
             .collect(),
         colour_label: colour_label.into(),
+        log_colour: false,
     };
     maps(
         stem,
@@ -234,8 +299,18 @@ fn x_t(c: &PipelineConfig, src: &Sources, set: &ProfileSet, stem: &Path) -> Resu
         "x / D",
         "t (ns)",
         &[
-            map("mixture pressure", "pressure_mixture", 1e-9, "P (GPa)"),
-            map("mixture u_x", "velocity_x_mixture", 1.0, "u_x (m/s)"),
+            map(
+                "mixture pressure",
+                "pressure_mixture",
+                1e-9,
+                "pressure (GPa)",
+            ),
+            map(
+                "mixture x velocity",
+                "velocity_x_mixture",
+                1.0,
+                "x velocity (m/s)",
+            ),
         ],
     )
 }
@@ -286,6 +361,7 @@ fn length_history(src: &Sources, dir: &Path) -> Result<Option<PathBuf>, String> 
             lower_bounds: (0..times.len())
                 .map(|k| at_least[k * m + i] == 1.0)
                 .collect(),
+            colour: None,
         })
         .collect();
     let share = |spec: schema::VarSpec, label: &str| -> Result<Series, String> {
@@ -326,8 +402,10 @@ fn length_history(src: &Sources, dir: &Path) -> Result<Option<PathBuf>, String> 
     Ok(Some(stem))
 }
 
-/// Density, pressure and u_x in the lattice plane nearest z = L_z / 2 (3D)
-/// over a window of 40 D along x centred on the front (the whole box if shorter).
+/// Density, pressure and x velocity in the lattice plane nearest mid-depth in z (3D)
+/// over a stretch of x centred on the front (10 D, or three cross-sections if wider;
+/// the whole box if shorter), drawn to scale, density on a log scale so that the
+/// water's shock shows beside the gold.
 fn slices<const D: usize>(
     src: &Sources,
     k: usize,
@@ -340,7 +418,9 @@ fn slices<const D: usize>(
     let h = g.diameter / g.particles_per_diameter as f64;
     let state: State<D> = read_snapshot(src.impact, k)?;
     let materials = scene::materials(c)?;
-    let half = 20.0 * g.diameter;
+    // Wide enough for a few spheres either side of the front, narrow enough that the
+    // cross-section, drawn to scale, is not a sliver.
+    let half = (5.0 * g.diameter).max(1.5 * g.cross_section);
     let (lo, hi) = (
         (centre - half).max(-g.fluid_length),
         (centre + half).min(g.suspension_length),
@@ -394,14 +474,15 @@ fn slices<const D: usize>(
         y: ys.clone(),
         values,
         colour_label: label.into(),
+        log_colour: false,
     };
     // A title that also names the time after the contact has room for less.
     let plane = match (D, after.is_empty()) {
-        (3, true) => "the lattice plane nearest z = L_z / 2",
-        (3, false) => "z = L_z / 2",
+        (3, true) => "the lattice plane nearest mid-depth in z",
+        (3, false) => "the mid-depth plane",
         _ => "the plane",
     };
-    maps(
+    maps_equal_aspect(
         stem,
         &format!(
             "Particles in {plane}, t = {:.3} ns{} (paper Figs. 2-4)",
@@ -411,7 +492,10 @@ fn slices<const D: usize>(
         "x / D",
         "y / D",
         &[
-            map("density", field(0, 1.0), "kg/m3"),
+            Map {
+                log_colour: true,
+                ..map("density (log scale)", field(0, 1.0), "kg/m³")
+            },
             map("pressure", field(1, 1e-9), "GPa"),
             map("x velocity", field(2, 1.0), "m/s"),
         ],
@@ -512,6 +596,7 @@ fn grouped_lines(summary: &Summary, groups: &[LineGroup], threshold: &str) -> Ve
                 x: g.x(summary),
                 y: g.rows.iter().map(|&k| value(k).0).collect(),
                 lower_bounds: g.rows.iter().map(|&k| value(k).1).collect(),
+                colour: None,
             }
         })
         .collect()
@@ -638,6 +723,7 @@ fn length_lines(
             x,
             y: rows.iter().map(|&k| y[k]).collect(),
             lower_bounds,
+            colour: None,
         });
     }
     lines
@@ -677,6 +763,7 @@ pub fn convergence_figures(lines: &[Line], dir: &Path) -> Result<Vec<PathBuf>, S
                         x: l.points.iter().map(|p| p.particle_evaluations).collect(),
                         y: l.points.iter().map(|p| p.error).collect(),
                         lower_bounds: vec![],
+                        colour: None,
                     })
                     .collect(),
                 log_y: true,
@@ -701,8 +788,8 @@ pub fn convergence_figures(lines: &[Line], dir: &Path) -> Result<Vec<PathBuf>, S
 /// The y label of a convergence panel.
 fn quantity_label(q: &str) -> String {
     match q {
-        "l1_error_density" => "L1 error of density (kg/m3)".into(),
-        "l1_error_velocity" => "L1 error of u_x (m/s)".into(),
+        "l1_error_density" => "L1 error of density (kg/m³)".into(),
+        "l1_error_velocity" => "L1 error of x velocity (m/s)".into(),
         "l1_error_pressure" => "L1 error of pressure (Pa)".into(),
         q => {
             let (name, against) = match q.strip_suffix(" vs finest") {
