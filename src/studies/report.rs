@@ -84,7 +84,7 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
     let front_at = |k: usize| front.get(k).copied().unwrap_or(f64::NAN);
     let mut written = vec![];
     let stem = dir.join("profiles");
-    profiles(c, &set, k, &stem, "")?;
+    profiles(c, &set, k, front_at(k), &stem, "")?;
     written.push(stem);
     let stem = dir.join("phase_velocities");
     phase_velocities(c, &set, k, front_at(k), &stem)?;
@@ -106,7 +106,7 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
             let after = format!("{:.1} ns after the contact", (set.times[k] - contact) * 1e9);
             let name = format!("{:.1}ns", (set.times[k] - contact) * 1e9);
             let stem = dir.join(format!("profiles_{name}"));
-            profiles(c, &set, k, &stem, &after)?;
+            profiles(c, &set, k, front_at(k), &stem, &after)?;
             written.push(stem);
             if c.geometry.dims >= 2 {
                 let stem = dir.join(format!("slices_{name}"));
@@ -118,17 +118,97 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
     Ok(written)
 }
 
+/// The colour of the front's marker (light grey).
+const FRONT: (u8, u8, u8) = (150, 150, 150);
+
+/// A vertical line at `x` over the finite range of `series`, labelled "front": where
+/// the transmitted shock is, in each panel of a profile. None where `x` is not finite
+/// (no front yet) or the panel has no data.
+fn front_marker(x: f64, series: &[Series]) -> Option<Series> {
+    let (lo, hi) = finite_range(series.iter().flat_map(|s| s.y.iter().copied()))?;
+    x.is_finite().then(|| Series {
+        colour: Some(FRONT),
+        ..series_of("front", vec![x, x], vec![lo, hi])
+    })
+}
+
+/// A line through the points (`x`, `y`).
+fn series_of(label: &str, x: Vec<f64>, y: Vec<f64>) -> Series {
+    Series {
+        label: label.into(),
+        x,
+        y,
+        lower_bounds: vec![],
+        colour: None,
+    }
+}
+
 /// The paper's Fig. 5 at snapshot `k`: section-averaged pressure, u_x and volume
-/// fractions along x; `after` (when not empty) says the time after the contact.
+/// fractions along x, the front at `front` (m) marked in each panel; `after` (when not
+/// empty) says the time after the contact.
 fn profiles(
     c: &PipelineConfig,
     set: &ProfileSet,
     k: usize,
+    front: f64,
     stem: &Path,
     after: &str,
 ) -> Result<(), String> {
     let d = c.geometry.diameter;
     let x: Vec<f64> = set.x.iter().map(|x| x / d).collect();
+    let mut panels = vec![
+        Panel {
+            y_label: "pressure (GPa)".into(),
+            series: vec![
+                phase(
+                    "mixture",
+                    &x,
+                    set.field("pressure_mixture", k),
+                    1e-9,
+                    MIXTURE,
+                ),
+                phase("fluid", &x, set.field("pressure_fluid", k), 1e-9, FLUID),
+                phase("metal", &x, set.field("pressure_metal", k), 1e-9, METAL),
+            ],
+            log_y: false,
+        },
+        Panel {
+            y_label: "x velocity (m/s)".into(),
+            series: vec![phase(
+                "mixture",
+                &x,
+                set.field("velocity_x_mixture", k),
+                1.0,
+                MIXTURE,
+            )],
+            log_y: false,
+        },
+        Panel {
+            y_label: "volume fraction".into(),
+            series: vec![
+                phase(
+                    "fluid",
+                    &x,
+                    set.field("volume_fraction_fluid", k),
+                    1.0,
+                    FLUID,
+                ),
+                phase(
+                    "metal",
+                    &x,
+                    set.field("volume_fraction_metal", k),
+                    1.0,
+                    METAL,
+                ),
+            ],
+            log_y: false,
+        },
+    ];
+    for panel in &mut panels {
+        if let Some(marker) = front_marker(front / d, &panel.series) {
+            panel.series.push(marker);
+        }
+    }
     line_panels(
         stem,
         &format!(
@@ -137,54 +217,7 @@ fn profiles(
             parenthesised(after)
         ),
         "x / D",
-        &[
-            Panel {
-                y_label: "pressure (GPa)".into(),
-                series: vec![
-                    phase(
-                        "mixture",
-                        &x,
-                        set.field("pressure_mixture", k),
-                        1e-9,
-                        MIXTURE,
-                    ),
-                    phase("fluid", &x, set.field("pressure_fluid", k), 1e-9, FLUID),
-                    phase("metal", &x, set.field("pressure_metal", k), 1e-9, METAL),
-                ],
-                log_y: false,
-            },
-            Panel {
-                y_label: "x velocity (m/s)".into(),
-                series: vec![phase(
-                    "mixture",
-                    &x,
-                    set.field("velocity_x_mixture", k),
-                    1.0,
-                    MIXTURE,
-                )],
-                log_y: false,
-            },
-            Panel {
-                y_label: "volume fraction".into(),
-                series: vec![
-                    phase(
-                        "fluid",
-                        &x,
-                        set.field("volume_fraction_fluid", k),
-                        1.0,
-                        FLUID,
-                    ),
-                    phase(
-                        "metal",
-                        &x,
-                        set.field("volume_fraction_metal", k),
-                        1.0,
-                        METAL,
-                    ),
-                ],
-                log_y: false,
-            },
-        ],
+        &panels,
     )
 }
 
