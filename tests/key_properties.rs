@@ -313,20 +313,14 @@ fn scheme_options_key_impact_only_and_defaults_key_as_absent() {
         "    kind: contact\n    alpha: 1\n    beta: 2.0\n    form: volume\n    integrator: rk2",
     );
     assert_eq!(parse(&spelled), base);
-    let leapfrog = parse(&with("    integrator: leapfrog"));
-    assert_eq!(
-        leapfrog[..2],
-        base[..2],
-        "the integrator changed geometry or relax"
-    );
-    assert!(leapfrog[2..].iter().zip(&base[2..]).all(|(a, b)| a != b));
+    // An impact option keys impact and what follows it, never geometry or relax.
+    let keys_impact_on = |changed: &[_], what: &str| {
+        assert_eq!(changed[..2], base[..2], "{what} changed geometry or relax");
+        assert!(changed[2..].iter().zip(&base[2..]).all(|(a, b)| a != b));
+    };
+    keys_impact_on(&parse(&with("    integrator: leapfrog")), "the integrator");
     let monaghan = parse(&with("    kind: monaghan"));
-    assert_eq!(
-        monaghan[..2],
-        base[..2],
-        "the scheme changed geometry or relax"
-    );
-    assert!(monaghan[2..].iter().zip(&base[2..]).all(|(a, b)| a != b));
+    keys_impact_on(&monaghan, "the scheme");
     assert_eq!(
         parse(&with(
             "    kind: monaghan\n    alpha: 1.0\n    beta: 2\n    form: volume"

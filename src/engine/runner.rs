@@ -116,6 +116,25 @@ impl Pipeline {
         Ok(out)
     }
 
+    /// That `until` and every `force` name a stage of this pipeline; else which does
+    /// not, with the stages there are. Checked before anything is opened or computed.
+    pub fn check_stage_names(&self, until: Option<&str>, force: &[String]) -> Result<(), String> {
+        let flagged = until
+            .map(|u| ("--until", u))
+            .into_iter()
+            .chain(force.iter().map(|f| ("--force", f.as_str())));
+        for (flag, name) in flagged {
+            if !self.stages.iter().any(|s| s.name() == name) {
+                let names: Vec<&str> = self.stages.iter().map(|s| s.name()).collect();
+                return Err(format!(
+                    "{flag} {name}: no such stage (the stages: {})",
+                    names.join(", ")
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Run every stage (up to `until`), computing only what the cache lacks.
     /// `progress` hears one line per event (cached, waiting for a lock, computing).
     pub fn run(
@@ -124,16 +143,8 @@ impl Pipeline {
         options: &RunOptions,
         mut progress: impl FnMut(&str),
     ) -> Result<Vec<StageReport>, EngineError> {
-        if let Some(u) = &options.until
-            && !self.stages.iter().any(|s| s.name() == u)
-        {
-            return Err(err("", format!("--until {u}: no such stage")));
-        }
-        for f in &options.force {
-            if !self.stages.iter().any(|s| s.name() == f) {
-                return Err(err("", format!("--force {f}: no such stage")));
-            }
-        }
+        self.check_stage_names(options.until.as_deref(), &options.force)
+            .map_err(|m| err("", m))?;
         let keys = self.keys()?;
         // Each finished stage's output and key, for the stages that read it.
         let mut done: HashMap<String, (PathBuf, Key)> = HashMap::new();

@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
 use super::{
@@ -272,7 +273,7 @@ impl MapFigure<'_> {
             None => format!("{} (no data)", map.title),
         };
         let body = captioned(area, &title, WIDTH - BAR_WIDTH)?;
-        let (main, bar) = body.split_horizontally(WIDTH - BAR_WIDTH);
+        let (main, bar_area) = body.split_horizontally(WIDTH - BAR_WIDTH);
 
         let span = |e: &[f64]| {
             let (a, b) = finite_range(e.iter().copied()).unwrap_or((0.0, 1.0));
@@ -323,15 +324,6 @@ impl MapFigure<'_> {
 
         let bar_ticks = Ticks::new(&(lo..hi), log);
         let bar_tick = |v: &f64| bar_ticks.label(*v);
-        let bar_area = |builder: &mut ChartBuilder<'_, '_, DB>| {
-            builder
-                .margin_left(6)
-                .margin_right(10)
-                .margin_top(4)
-                .margin_bottom(6)
-                .x_label_area_size(58)
-                .set_label_area_size(LabelAreaPosition::Right, 75);
-        };
         // The bar's cells, each LEVELS-th of the scale, from lo up.
         let at = |i: usize| {
             let t = i as f64 / LEVELS as f64;
@@ -341,42 +333,62 @@ impl MapFigure<'_> {
                 lo + (hi - lo) * t
             }
         };
-        let cells = colours
+        let cells: Vec<_> = colours
             .iter()
             .enumerate()
-            .map(|(i, c)| Rectangle::new([(0.0, at(i)), (1.0, at(i + 1))], c.filled()));
-        let mut builder = ChartBuilder::on(&bar);
-        bar_area(&mut builder);
+            .map(|(i, c)| Rectangle::new([(0.0, at(i)), (1.0, at(i + 1))], c.filled()))
+            .collect();
+        let bar = ColourBar {
+            label: &map.colour_label,
+            tick: &bar_tick,
+            cells,
+        };
         if log {
-            let mut bar_chart = builder
-                .build_cartesian_2d(0.0..1.0, (lo..hi).log_scale())
-                .map_err(text)?;
-            bar_chart
-                .configure_mesh()
-                .disable_mesh()
-                .disable_x_axis()
-                .y_labels(4)
-                .y_label_formatter(&bar_tick)
-                .label_style((FONT, 15))
-                .axis_desc_style((FONT, 18))
-                .y_desc(&map.colour_label)
-                .draw()
-                .map_err(text)?;
-            bar_chart.draw_series(cells).map_err(text)?;
+            // Decades only: plotters' default puts a label on every 1-9 multiple.
+            bar.draw(&bar_area, (lo..hi).log_scale(), 4)
         } else {
-            let mut bar_chart = builder.build_cartesian_2d(0.0..1.0, lo..hi).map_err(text)?;
-            bar_chart
-                .configure_mesh()
-                .disable_mesh()
-                .disable_x_axis()
-                .y_label_formatter(&bar_tick)
-                .label_style((FONT, 15))
-                .axis_desc_style((FONT, 18))
-                .y_desc(&map.colour_label)
-                .draw()
-                .map_err(text)?;
-            bar_chart.draw_series(cells).map_err(text)?;
+            bar.draw(&bar_area, lo..hi, 11)
         }
+    }
+}
+
+/// A map's colour bar: its description, tick labels and colour cells.
+struct ColourBar<'a> {
+    label: &'a str,
+    tick: &'a dyn Fn(&f64) -> String,
+    cells: Vec<Rectangle<(f64, f64)>>,
+}
+
+impl ColourBar<'_> {
+    /// Draw it onto `area` with the value axis `y` (linear or log) and about
+    /// `labels` tick labels.
+    fn draw<DB, Y>(self, area: &DrawingArea<DB, Shift>, y: Y, labels: usize) -> Result<(), String>
+    where
+        DB: DrawingBackend,
+        Y: AsRangedCoord<Value = f64>,
+        Y::CoordDescType: ValueFormatter<f64>,
+    {
+        let mut chart = ChartBuilder::on(area)
+            .margin_left(6)
+            .margin_right(10)
+            .margin_top(4)
+            .margin_bottom(6)
+            .x_label_area_size(58)
+            .set_label_area_size(LabelAreaPosition::Right, 75)
+            .build_cartesian_2d(0.0..1.0, y)
+            .map_err(text)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_labels(labels)
+            .y_label_formatter(self.tick)
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 18))
+            .y_desc(self.label)
+            .draw()
+            .map_err(text)?;
+        chart.draw_series(self.cells).map_err(text)?;
         Ok(())
     }
 }

@@ -177,43 +177,37 @@ pub fn vtu_bytes(set: &ParticleSet) -> Result<Vec<u8>, String> {
         }
     }
     let mut data = Appended::default();
-    let mut xml = String::new();
-    let mut line = |text: String| {
-        xml.push_str(&text);
-        xml.push('\n');
+    // The header up to the field data, then the piece: the ids' blocks go after every
+    // other (meshio renumbers offsets as it reads and mistakes a small early block's
+    // new offset for a later block's), so their lines are written once those are.
+    let (mut xml, mut piece) = (String::new(), String::new());
+    let line = |out: &mut String, text: String| {
+        out.push_str(&text);
+        out.push('\n');
     };
-    line(r#"<?xml version="1.0"?>"#.into());
+    line(&mut xml, r#"<?xml version="1.0"?>"#.into());
     if !set.comment.is_empty() {
-        line(format!("<!-- {} -->", comment_text(&set.comment)));
+        line(&mut xml, format!("<!-- {} -->", comment_text(&set.comment)));
     }
     line(
+        &mut xml,
         r#"<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt64">"#
             .into(),
     );
-    line("  <UnstructuredGrid>".into());
-    line("    <FieldData>".into());
+    line(&mut xml, "  <UnstructuredGrid>".into());
+    line(&mut xml, "    <FieldData>".into());
     let offset = data.block(8, |b| b.extend_from_slice(&set.time.to_le_bytes()));
-    line(format!(
-        r#"      <DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="appended" offset="{offset}"/>"#
-    ));
-    // The ids' blocks go after every other (meshio renumbers offsets as it reads and
-    // mistakes a small early block's new offset for a later block's).
-    let mut tail = 16 + (n * 24 + 8) + 2 * (n * 8 + 8) + (n + 8);
-    for a in &set.arrays {
-        tail += 8 + a.values.len() * a.values.item_bytes();
-    }
-    let id_offsets: Vec<usize> = (0..set.ids.len()).map(|k| tail + 12 * k).collect();
-    for ((name, _), offset) in set.ids.iter().zip(&id_offsets) {
-        line(format!(
-            r#"      <DataArray type="Int32" Name="{}" NumberOfTuples="1" format="appended" offset="{offset}"/>"#,
-            escape(name)
-        ));
-    }
-    line("    </FieldData>".into());
-    line(format!(
-        r#"    <Piece NumberOfPoints="{n}" NumberOfCells="{n}">"#
-    ));
-    line("      <PointData>".into());
+    line(
+        &mut xml,
+        format!(
+            r#"      <DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="appended" offset="{offset}"/>"#
+        ),
+    );
+    line(
+        &mut piece,
+        format!(r#"    <Piece NumberOfPoints="{n}" NumberOfCells="{n}">"#),
+    );
+    line(&mut piece, "      <PointData>".into());
     for a in &set.arrays {
         let bytes = a.values.len() * a.values.item_bytes();
         let offset = data.block(bytes, |b| a.values.put_bytes(b));
@@ -224,49 +218,72 @@ pub fn vtu_bytes(set: &ParticleSet) -> Result<Vec<u8>, String> {
             a.values.components()
         );
         if a.units.is_empty() {
-            line(format!("{head}/>"));
+            line(&mut piece, format!("{head}/>"));
         } else {
-            line(format!(
-                r#"{head}><InformationKey name="UNITS_LABEL" location="vtkDataArray">{}</InformationKey></DataArray>"#,
-                escape(&a.units)
-            ));
+            line(
+                &mut piece,
+                format!(
+                    r#"{head}><InformationKey name="UNITS_LABEL" location="vtkDataArray">{}</InformationKey></DataArray>"#,
+                    escape(&a.units)
+                ),
+            );
         }
     }
-    line("      </PointData>".into());
-    line("      <Points>".into());
+    line(&mut piece, "      </PointData>".into());
+    line(&mut piece, "      <Points>".into());
     let offset = data.block(n * 24, |b| {
         for p in &set.points {
             p.iter().for_each(|v| b.extend_from_slice(&v.to_le_bytes()));
         }
     });
-    line(format!(
-        r#"        <DataArray type="Float64" Name="Points" NumberOfComponents="3" format="appended" offset="{offset}"/>"#
-    ));
-    line("      </Points>".into());
-    line("      <Cells>".into());
+    line(
+        &mut piece,
+        format!(
+            r#"        <DataArray type="Float64" Name="Points" NumberOfComponents="3" format="appended" offset="{offset}"/>"#
+        ),
+    );
+    line(&mut piece, "      </Points>".into());
+    line(&mut piece, "      <Cells>".into());
     // Cell i is the vertex of point i: connectivity 0..n, each cell ending one further.
     let ints = |b: &mut Vec<u8>, from: i64| {
         (from..from + n as i64).for_each(|k| b.extend_from_slice(&k.to_le_bytes()))
     };
     let offset = data.block(n * 8, |b| ints(b, 0));
-    line(format!(
-        r#"        <DataArray type="Int64" Name="connectivity" format="appended" offset="{offset}"/>"#
-    ));
+    line(
+        &mut piece,
+        format!(
+            r#"        <DataArray type="Int64" Name="connectivity" format="appended" offset="{offset}"/>"#
+        ),
+    );
     let offset = data.block(n * 8, |b| ints(b, 1));
-    line(format!(
-        r#"        <DataArray type="Int64" Name="offsets" format="appended" offset="{offset}"/>"#
-    ));
+    line(
+        &mut piece,
+        format!(
+            r#"        <DataArray type="Int64" Name="offsets" format="appended" offset="{offset}"/>"#
+        ),
+    );
     let offset = data.block(n, |b| b.resize(b.len() + n, VTK_VERTEX));
-    line(format!(
-        r#"        <DataArray type="UInt8" Name="types" format="appended" offset="{offset}"/>"#
-    ));
-    line("      </Cells>".into());
-    for ((_, id), want) in set.ids.iter().zip(&id_offsets) {
+    line(
+        &mut piece,
+        format!(
+            r#"        <DataArray type="UInt8" Name="types" format="appended" offset="{offset}"/>"#
+        ),
+    );
+    line(&mut piece, "      </Cells>".into());
+    line(&mut piece, "    </Piece>".into());
+    line(&mut piece, "  </UnstructuredGrid>".into());
+    for (name, id) in &set.ids {
         let offset = data.block(4, |b| b.extend_from_slice(&id.to_le_bytes()));
-        debug_assert_eq!(offset, *want, "the ids' blocks come last");
+        line(
+            &mut xml,
+            format!(
+                r#"      <DataArray type="Int32" Name="{}" NumberOfTuples="1" format="appended" offset="{offset}"/>"#,
+                escape(name)
+            ),
+        );
     }
-    line("    </Piece>".into());
-    line("  </UnstructuredGrid>".into());
+    line(&mut xml, "    </FieldData>".into());
+    xml.push_str(&piece);
     xml.push_str("  <AppendedData encoding=\"raw\">\n   _");
     let mut bytes = xml.into_bytes();
     bytes.extend_from_slice(&data.0);

@@ -332,14 +332,15 @@ impl<const D: usize> Solver<D> {
             choice.dt = remaining;
         }
         let dt = choice.dt;
-        let mut walls = WallExchange::default();
-        match self.integrator {
+        let walls = match self.integrator {
             Integrator::EulerPade => {
                 euler_pade(state, &self.rates, dt);
+                let mut walls = WallExchange::default();
                 for k in 0..2 {
                     walls.force[k] = s0.walls.force[k] * dt;
                     walls.power[k] = s0.walls.power[k] * dt;
                 }
+                walls
             }
             Integrator::Leapfrog => {
                 self.save(state);
@@ -347,51 +348,22 @@ impl<const D: usize> Solver<D> {
                 let start_rates =
                     std::mem::replace(&mut self.rates, std::mem::take(&mut self.spare));
                 leapfrog_predict(state, &start_rates, dt);
-                let end = State {
-                    particles: std::mem::take(&mut state.particles),
-                    t: t0 + dt,
-                    step: state.step,
-                };
-                let s1 = self.evaluate(&end, t0 + dt);
-                state.particles = end.particles;
-                let s1 = s1.map_err(|mut e| {
-                    e.time = t0;
-                    self.restore(state);
-                    e
-                })?;
+                let s1 = self.evaluate_trial(state, t0, t0 + dt)?;
                 self.trapezoid_correct(state, &start_rates, dt);
                 self.carried = Some(Carried {
                     rates: std::mem::replace(&mut self.rates, start_rates),
                     summary: s1,
                 });
-                for k in 0..2 {
-                    walls.force[k] = (s0.walls.force[k] + s1.walls.force[k]) * (0.5 * dt);
-                    walls.power[k] = (s0.walls.power[k] + s1.walls.power[k]) * (0.5 * dt);
-                }
+                trapezoid_walls(&s0.walls, &s1.walls, dt)
             }
             Integrator::SspRk2 => {
                 self.save(state);
                 euler(state, &self.rates, dt);
-                let mid = State {
-                    particles: std::mem::take(&mut state.particles),
-                    t: t0 + dt,
-                    step: state.step,
-                };
-                let s1 = self.evaluate(&mid, t0 + dt);
-                state.particles = mid.particles;
-                let s1 = s1.map_err(|mut e| {
-                    // The error belongs to the step that starts at t0; so does the state.
-                    e.time = t0;
-                    self.restore(state);
-                    e
-                })?;
+                let s1 = self.evaluate_trial(state, t0, t0 + dt)?;
                 self.heun_combine(state, dt);
-                for k in 0..2 {
-                    walls.force[k] = (s0.walls.force[k] + s1.walls.force[k]) * (0.5 * dt);
-                    walls.power[k] = (s0.walls.power[k] + s1.walls.power[k]) * (0.5 * dt);
-                }
+                trapezoid_walls(&s0.walls, &s1.walls, dt)
             }
-        }
+        };
         let clock = Instant::now();
         state.t = if lands { t_limit } else { t0 + dt };
         self.wrap_periodic(state);
@@ -456,6 +428,29 @@ impl<const D: usize> Solver<D> {
         let c = self.carried.take()?;
         (self.integrator == Integrator::Leapfrog && c.rates.len() == state.particles.len())
             .then_some(c)
+    }
+
+    /// The rates at the trial state `state` holds for time `t` (the second stage of a
+    /// step that starts at `t0`). On failure the error belongs to the step, so it is
+    /// dated `t0`, and the state is put back as it was then.
+    fn evaluate_trial(
+        &mut self,
+        state: &mut State<D>,
+        t0: f64,
+        t: f64,
+    ) -> Result<RateSummary<D>, PhysicsError> {
+        let trial = State {
+            particles: std::mem::take(&mut state.particles),
+            t,
+            step: state.step,
+        };
+        let summary = self.evaluate(&trial, t);
+        state.particles = trial.particles;
+        summary.map_err(|mut e| {
+            e.time = t0;
+            self.restore(state);
+            e
+        })
     }
 
     fn save(&mut self, state: &State<D>) {
@@ -549,6 +544,21 @@ fn update_each<const D: usize>(
                 f(c * CHUNK + k, &mut x[k], &mut v[k], &mut rho[k], &mut e[k]);
             }
         });
+}
+
+/// What the walls exchanged over a step of `dt` by the trapezoidal rule on the rates
+/// at its two ends.
+fn trapezoid_walls<const D: usize>(
+    start: &WallExchange<D>,
+    end: &WallExchange<D>,
+    dt: f64,
+) -> WallExchange<D> {
+    let mut walls = WallExchange::default();
+    for k in 0..2 {
+        walls.force[k] = (start.force[k] + end.force[k]) * (0.5 * dt);
+        walls.power[k] = (start.power[k] + end.power[k]) * (0.5 * dt);
+    }
+    walls
 }
 
 /// y1 = y0 + dt f(y0) for every variable (the first RK2 stage).

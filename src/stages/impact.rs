@@ -368,7 +368,7 @@ fn advance<const D: usize>(
             }
             // The window moves its boundaries between steps (the piston's velocity,
             // the buffer's held state) nearly every step: rates carried across that
-            // change put a 2 D column's pressure 1.2-2.5 % low (docs/method.md), so a
+            // change put a 2 D column's pressure low (measured in docs/method.md), so a
             // leapfrog step in a window starts from a fresh evaluation.
             solver.discard_carried();
         }

@@ -48,7 +48,7 @@ const THRESHOLDS: [(u8, u8, u8); 4] = [
     (23, 190, 207),
 ];
 
-/// A line in its phase's colour.
+/// A line in its own colour: a phase's, the front's, a threshold's.
 fn phase(label: &str, x: &[f64], y: &[f64], scale: f64, colour: (u8, u8, u8)) -> Series {
     Series {
         colour: Some(colour),
@@ -126,21 +126,8 @@ const FRONT: (u8, u8, u8) = (150, 150, 150);
 /// (no front yet) or the panel has no data.
 fn front_marker(x: f64, series: &[Series]) -> Option<Series> {
     let (lo, hi) = finite_range(series.iter().flat_map(|s| s.y.iter().copied()))?;
-    x.is_finite().then(|| Series {
-        colour: Some(FRONT),
-        ..series_of("front", vec![x, x], vec![lo, hi])
-    })
-}
-
-/// A line through the points (`x`, `y`).
-fn series_of(label: &str, x: Vec<f64>, y: Vec<f64>) -> Series {
-    Series {
-        label: label.into(),
-        x,
-        y,
-        lower_bounds: vec![],
-        colour: None,
-    }
+    x.is_finite()
+        .then(|| phase("front", &[x, x], &[lo, hi], 1.0, FRONT))
 }
 
 /// The paper's Fig. 5 at snapshot `k`: section-averaged pressure, u_x and volume
@@ -272,13 +259,13 @@ fn phase_velocities(
     let (lo, hi) = finite_range(measured.map(|(&x, _)| x)).unwrap_or((x[0], x[x.len() - 1]));
     let mut slip_series = vec![phase("|u_fluid − u_metal| / v0", &x, &slip, 1.0, MIXTURE)];
     for (k, thr) in c.analysis.thresholds.iter().enumerate() {
-        slip_series.push(Series {
-            label: format!("threshold {thr}"),
-            x: vec![lo, hi],
-            y: vec![*thr, *thr],
-            lower_bounds: vec![],
-            colour: Some(THRESHOLDS[k % THRESHOLDS.len()]),
-        });
+        slip_series.push(phase(
+            &format!("threshold {thr}"),
+            &[lo, hi],
+            &[*thr, *thr],
+            1.0,
+            THRESHOLDS[k % THRESHOLDS.len()],
+        ));
     }
     line_panels(
         stem,

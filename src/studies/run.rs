@@ -74,19 +74,8 @@ pub fn run_pipeline(
     limits: &LimitRequest,
 ) -> Result<(), Failure> {
     let (cfg, p, keys) = load_pipeline(pipeline)?;
-    for (flag, name) in until
-        .iter()
-        .map(|n| ("--until", n))
-        .chain(force.iter().map(|n| ("--force", n)))
-    {
-        if !p.stages.iter().any(|s| s.name() == name) {
-            let names: Vec<&str> = p.stages.iter().map(|s| s.name()).collect();
-            return Err(bad(format!(
-                "{flag} {name}: no such stage (the stages: {})",
-                names.join(", ")
-            )));
-        }
-    }
+    // Before the cache folder is made, so that a typo creates nothing.
+    p.check_stage_names(until.as_deref(), &force).map_err(bad)?;
     let bounds = limits.limits(artifacts)?;
     if dry_run {
         let store = Store::open_read_only(artifacts);
@@ -152,22 +141,19 @@ pub fn run_study(
     if dry_run {
         // Only read: a cache folder that does not exist yet holds nothing.
         let store = artifacts.is_dir().then(|| Store::open_read_only(artifacts));
-        let mut first_of: std::collections::HashMap<Key, usize> = Default::default();
         for (k, r) in exp.runs.iter().enumerate() {
             let (p, keys) = pipeline_of(&r.config)?;
-            let last = keys.last().cloned().unwrap_or_else(|| Key(String::new()));
-            let state = match first_of.get(&last) {
+            let state = match cost.same_as[k] {
                 Some(first) => format!("the same run as run {}", first + 1),
                 None => store
                     .as_ref()
                     .map_or_else(|| "to compute".to_string(), |s| run_state(s, &p, &keys)),
             };
-            first_of.entry(last.clone()).or_insert(k);
             out!(
                 "run {}: {} (analysis {}): {state}",
                 k + 1,
                 r.describe(),
-                last.0
+                keys.last().map(|k| k.0.as_str()).unwrap_or("")
             );
         }
         out!("{cost}");
@@ -223,8 +209,9 @@ pub fn run_study(
 struct StudyCost {
     /// Runs whose analysis the cache lacks, each distinct run once.
     runs: usize,
-    /// Runs that are another run of the study (the same keys), computed once.
-    repeats: usize,
+    /// For each run, the earlier run with the same keys, if one has them: the two are
+    /// one run, computed once.
+    same_as: Vec<Option<usize>>,
     /// Impacts to compute among them.
     impacts: usize,
     /// Particle-steps of those impacts.
@@ -257,14 +244,15 @@ impl std::fmt::Display for StudyCost {
             if self.threads == 1 { "" } else { "s" },
             crate::estimate::size(self.disk)
         )?;
-        if self.repeats > 0 {
+        let repeats = self.same_as.iter().flatten().count();
+        if repeats > 0 {
             write!(
                 f,
                 "; {} run{} repeat{} another run's keys and {} computed once",
-                self.repeats,
-                if self.repeats == 1 { "" } else { "s" },
-                if self.repeats == 1 { "s" } else { "" },
-                if self.repeats == 1 { "is" } else { "are" }
+                repeats,
+                if repeats == 1 { "" } else { "s" },
+                if repeats == 1 { "s" } else { "" },
+                if repeats == 1 { "is" } else { "are" }
             )?;
         }
         Ok(())
@@ -285,19 +273,20 @@ fn guard_study(
     let store = Store::open_read_only(artifacts);
     let mut cost = StudyCost {
         runs: 0,
-        repeats: 0,
+        same_as: vec![],
         impacts: 0,
         particle_steps: 0.0,
         seconds: 0.0,
         threads,
         disk: 0.0,
     };
-    let mut seen = std::collections::HashSet::new();
+    let mut first_with = std::collections::HashMap::new();
     let mut impacts_seen = std::collections::HashSet::new();
     for (k, r) in exp.runs.iter().enumerate() {
         let (p, keys) = pipeline_of(&r.config)?;
-        if !seen.insert(keys.clone()) {
-            cost.repeats += 1;
+        let first = *first_with.entry(keys.clone()).or_insert(k);
+        cost.same_as.push((first != k).then_some(first));
+        if first != k {
             continue;
         }
         let lacking: Vec<&str> = p
