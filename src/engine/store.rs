@@ -189,7 +189,9 @@ impl Store {
             )));
         }
         fs::create_dir_all(root)?;
-        let probe = root.join(format!(".write-probe-{}", std::process::id()));
+        // A name of its own per call (two threads of one process may open a new cache
+        // at once: a name by process id alone let one remove the other's probe).
+        let probe = super::atomic::temporary_beside(&root.join(".write-probe"));
         fs::write(&probe, b"")?;
         fs::remove_file(&probe)?;
         if recognised != Recognition::Marked {

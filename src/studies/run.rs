@@ -532,7 +532,7 @@ pub fn figures(file: &Path, artifacts: &Path, out: Option<&Path>) -> Result<(), 
 /// Whether figures can be written under `out`: a read-only cache is named as such,
 /// with the way out.
 fn writable(out: &Path) -> Result<(), Failure> {
-    let probe = out.join(format!(".write-probe-{}", std::process::id()));
+    let probe = crate::engine::atomic::temporary_beside(&out.join(".write-probe"));
     std::fs::create_dir_all(out)
         .and_then(|()| std::fs::write(&probe, b""))
         .and_then(|()| std::fs::remove_file(&probe))
