@@ -6,7 +6,7 @@
 use mesoshock::config;
 use mesoshock::engine::runner::RunOptions;
 use mesoshock::engine::store::Store;
-use mesoshock::io::netcdf_file::{global_attributes, read_column, read_number};
+use mesoshock::io::netcdf_file::{read_column, read_number, variable_text};
 use mesoshock::stages::registry;
 use std::path::{Path, PathBuf};
 
@@ -58,7 +58,7 @@ fn analysis_of_a_1d_run_matches_the_hugoniot_in_the_water() {
     assert!((read_number(analysis, "fluid_pressure_exact").unwrap() - 12.32e9).abs() < 1e6);
     // Before the contact (3.25 ns) every measured front is within two particle spacings
     // of the exact one.
-    let t = read_column(analysis, "snapshot_time").unwrap();
+    let t = read_column(analysis, "time").unwrap();
     let front = read_column(analysis, "front_position").unwrap();
     let exact = read_column(analysis, "front_position_exact").unwrap();
     for k in 0..t.len() {
@@ -83,12 +83,8 @@ fn analysis_of_a_1d_run_matches_the_hugoniot_in_the_water() {
     // (it was -118 m/s, a fit to the layers' first motion): not measured, and why.
     let speed = read_number(analysis, "mixture_shock_speed_simulated").unwrap();
     assert!(speed.is_nan(), "{speed}");
-    let why = global_attributes(analysis)
-        .unwrap()
-        .into_iter()
-        .find(|(n, _)| n == "mixture_shock_speed_not_measured")
-        .map(|(_, v)| v)
-        .unwrap_or_default();
+    let why = variable_text(analysis, "mixture_shock_speed_simulated", "comment").unwrap();
+    assert!(why.starts_with("not measured: "), "{why}");
     assert!(why.contains("a speed needs 3 D"), "{why}");
     for (name, simulated, exact) in [
         ("mixture_pressure", 3.318273e10, 2.371655e10),
@@ -129,7 +125,7 @@ fn a_wave_that_outruns_the_hugoniot_flags_results_from_when_it_meets_the_right_w
     let (hugoniot, reached) = (number("right_wall_time"), number("right_wall_reached_time"));
     println!("right wall: Hugoniots {hugoniot:.4e} s, leading edge {reached:.4e} s");
     assert!(number("contact_time") < reached && reached < 0.9 * hugoniot);
-    let t = read_column(analysis, "snapshot_time").unwrap();
+    let t = read_column(analysis, "time").unwrap();
     let flagged = read_column(analysis, "after_reflection").unwrap();
     for (t, flagged) in t.iter().zip(&flagged) {
         if *t >= reached {
@@ -149,7 +145,7 @@ fn a_wave_that_outruns_the_hugoniot_flags_results_from_when_it_meets_the_right_w
 #[test]
 fn inclusion_integrity_in_1d_is_that_of_whole_layers() {
     let (_dir, analysis) = run_scene(SCENE);
-    let t = read_column(&analysis, "snapshot_time").unwrap();
+    let t = read_column(&analysis, "time").unwrap();
     let read = |name: &str| read_column(&analysis, name).unwrap();
     let share_ahead = read("metal_neighbour_share_ahead");
     let mut behind_seen = false;

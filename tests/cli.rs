@@ -130,11 +130,7 @@ fn run_then_rerun_computes_nothing_and_status_reports_cached() {
     let (code, out, err) = mesoshock(dir.path(), &["show", "geometry", "--json"]);
     assert_eq!(code, 0, "{err}");
     let doc: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let phi: f64 = doc["attributes"]["phi_realised"]
-        .as_str()
-        .unwrap()
-        .parse()
-        .unwrap();
+    let phi = doc["results"]["phi_realised"].as_f64().unwrap();
     assert!((phi - 0.3).abs() < 0.02, "realised phi {phi}");
     assert_eq!(doc["manifest"]["stage"], "geometry");
     // Parameters are objects, times ISO 8601 beside the epoch, and the manifest says

@@ -5,7 +5,7 @@
 //! justified where it is asserted). One test per file, so they run side by side, each
 //! in its own process; together about 10 s of CPU.
 
-use mesoshock::io::netcdf_file::read_number;
+use mesoshock::io::netcdf_file::{read_column, read_number};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -133,10 +133,12 @@ fn no_suspension_results(analysis: &Path) {
     for name in [
         "mixture_pressure_simulated",
         "metal_fraction_behind_exact",
-        "relaxation_length_D_0.1",
+        "reference_aspect_ratio_behind",
     ] {
         assert!(read_number(analysis, name).is_err(), "{name} is stored");
     }
+    let lengths = read_column(analysis, "reference_relaxation_length").unwrap();
+    assert!(lengths.iter().all(|l| l.is_nan()), "{lengths:?}");
 }
 
 // Tolerances. Each is set by the resolution (justified where it is asserted), except

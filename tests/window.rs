@@ -22,9 +22,10 @@
 mod common;
 
 use common::process::{mesoshock, printed_output};
-use mesoshock::io::netcdf_file::{read_column, read_number};
+use mesoshock::io::netcdf_file::read_number;
 use mesoshock::io::profiles::{ProfileSet, read_profiles};
-use mesoshock::stages::window::WINDOW_COLS;
+use mesoshock::stages::impact::read_history;
+use mesoshock::stages::window::{BUFFER_COL, LEFT_MASS_COL, WINDOW_COLS, read_rows};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -221,10 +222,10 @@ fn lets_the_reshock_out(dims: u8, (fluid, behind): (f64, f64), long: f64, until:
     let long = run(&reflection_scene(dims, (long, 40e-6), until), 2);
     if behind < 40e-6 {
         // The reshock needs about a nanosecond to reach the cut, 3 um behind the front.
-        let rows = read_column(&short.impact, "window").unwrap();
+        let rows = read_rows(&short.impact).unwrap();
         let since = rows
             .chunks(WINDOW_COLS)
-            .find(|r| r[18].is_finite())
+            .find(|r| r[BUFFER_COL].is_finite())
             .map(|r| r[0] - 9.74026e-9)
             .expect("the short window cuts into a buffer");
         println!(
@@ -261,7 +262,7 @@ fn lets_the_reshock_out(dims: u8, (fluid, behind): (f64, f64), long: f64, until:
         worst = worst.max(l1);
         largest = largest.max(max);
     }
-    let rows = read_column(&short.impact, "window").unwrap();
+    let rows = read_rows(&short.impact).unwrap();
     let last = &rows[rows.len() - WINDOW_COLS..];
     println!(
         "{dims}D: the short window's piston moves at {:.1} m/s at the end",
@@ -313,8 +314,8 @@ fn buffer_lets_the_reshock_out_in_a_3d_column() {
 /// The totals after each step: those at the start, plus the walls' impulse and work,
 /// plus what entered, less what left (the history's and the window's rows).
 fn books_balance(impact: &Path) {
-    let history = read_column(impact, "history").unwrap();
-    let rows = read_column(impact, "window").unwrap();
+    let history = read_history(impact).unwrap();
+    let rows = read_rows(impact).unwrap();
     let (h, w): (Vec<&[f64]>, Vec<&[f64]>) = (
         history.chunks(8).collect(),
         rows.chunks(WINDOW_COLS).collect(),
@@ -324,7 +325,10 @@ fn books_balance(impact: &Path) {
         h.len() + 1,
         "one window row per step and one at the start"
     );
-    assert!(w.last().unwrap()[10] > 0.0, "material has left the window");
+    assert!(
+        w.last().unwrap()[LEFT_MASS_COL] > 0.0,
+        "material has left the window"
+    );
     let (mut work, mut impulse) = (0.0, 0.0);
     let mut start: Option<(f64, f64)> = None;
     let (mut e_scale, mut p_scale) = (0.0f64, 0.0f64);
@@ -400,7 +404,7 @@ fn cut_against_whole(cut: &Outputs, whole: &Outputs) -> Vec<(f64, f64)> {
         read_profiles(&cut.average).unwrap(),
         read_profiles(&whole.average).unwrap(),
     );
-    let rows = read_column(&cut.impact, "window").unwrap();
+    let rows = read_rows(&cut.impact).unwrap();
     let rows: Vec<&[f64]> = rows.chunks(WINDOW_COLS).collect();
     (0..a.times.len())
         .map(|k| {
@@ -440,8 +444,8 @@ fn a_buffer_cuts_the_suspension_with_little_sent_back() {
     let buffer = run(&suspension_window(8e-6, "buffer", SNAPSHOTS, ""), 1);
     let mirror = run(&suspension_window(8e-6, "mirror", SNAPSHOTS, ""), 1);
     let left = |o: &Outputs| {
-        let rows = read_column(&o.impact, "window").unwrap();
-        rows[rows.len() - WINDOW_COLS + 10]
+        let rows = read_rows(&o.impact).unwrap();
+        rows[rows.len() - WINDOW_COLS + LEFT_MASS_COL]
     };
     assert!(
         left(&buffer) > 0.0 && left(&mirror) > 0.0,

@@ -34,6 +34,54 @@ pub(crate) fn put<T: netcdf::NcTypeDescriptor>(
     v.put_values(data, ..).map_err(|e| fail(path, spec.name, e))
 }
 
+/// Add the 0-d f64 variable `spec` holding `value`.
+pub(crate) fn put_scalar(
+    f: &mut netcdf::FileMut,
+    path: &Path,
+    spec: &VarSpec,
+    value: f64,
+) -> Result<(), String> {
+    put(f, path, spec, &[], &[value])
+}
+
+/// Give variable `name` the text attributes `attrs` beside its units and long_name
+/// (CF's axis, comment and the like).
+pub(crate) fn annotate(
+    f: &mut netcdf::FileMut,
+    path: &Path,
+    name: &str,
+    attrs: &[(&str, &str)],
+) -> Result<(), String> {
+    let mut v = f
+        .variable_mut(name)
+        .ok_or_else(|| format!("{}: no variable '{name}'", path.display()))?;
+    for (k, text) in attrs {
+        v.put_attribute(k, *text)
+            .map_err(|e| fail(path, &format!("{name}:{k}"), e))?;
+    }
+    Ok(())
+}
+
+/// Give the ubyte variable `name` CF's flag_values (0, 1, ...) and flag_meanings
+/// (`names`, spaces made underscores), so that a reader sees each id's name.
+pub(crate) fn flags(
+    f: &mut netcdf::FileMut,
+    path: &Path,
+    name: &str,
+    names: &[&str],
+) -> Result<(), String> {
+    let mut v = f
+        .variable_mut(name)
+        .ok_or_else(|| format!("{}: no variable '{name}'", path.display()))?;
+    let ids: Vec<u8> = (0..names.len()).map(|k| k as u8).collect();
+    let meanings: Vec<String> = names.iter().map(|n| n.replace(' ', "_")).collect();
+    v.put_attribute("flag_values", ids)
+        .map_err(|e| fail(path, &format!("{name}:flag_values"), e))?;
+    v.put_attribute("flag_meanings", meanings.join(" "))
+        .map_err(|e| fail(path, &format!("{name}:flag_meanings"), e))?;
+    Ok(())
+}
+
 /// Add f64 variable `spec` on `dims`, with its units and long_name, to be filled in
 /// parts later (a snapshot at a time).
 pub(crate) fn add(
@@ -99,9 +147,15 @@ pub fn dimension_lengths<const N: usize>(
     Ok(out)
 }
 
-/// Numeric global attribute `name` of a file (a number, or text that parses as one).
+/// The number `name` of a file: its 0-d variable of that name (the analysis' results),
+/// or else its numeric global attribute (a number, or text that parses as one).
 pub fn read_number(path: &Path, name: &str) -> Result<f64, String> {
     let f = open(path)?;
+    if let Some(v) = f.variable(name)
+        && v.dimensions().is_empty()
+    {
+        return v.get_value::<f64, _>(..).map_err(|e| fail(path, name, e));
+    }
     match f.attribute(name).map(|a| a.value()) {
         Some(Ok(netcdf::AttributeValue::Double(v))) => Ok(v),
         Some(Ok(netcdf::AttributeValue::Str(s))) => s.trim().parse().map_err(|_| {
@@ -117,6 +171,60 @@ pub fn read_number(path: &Path, name: &str) -> Result<f64, String> {
         Some(Err(e)) => Err(fail(path, name, e)),
         None => Err(format!("{}: no attribute '{name}'", path.display())),
     }
+}
+
+/// Text attribute `attr` of variable `var` of a file (its units, or the `comment`
+/// that says why a result is not measured).
+pub fn variable_text(path: &Path, var: &str, attr: &str) -> Result<String, String> {
+    let f = open(path)?;
+    let v = f
+        .variable(var)
+        .ok_or_else(|| format!("{}: no variable '{var}'", path.display()))?;
+    match v.attribute_value(attr) {
+        Some(Ok(netcdf::AttributeValue::Str(s))) => Ok(s),
+        Some(Ok(other)) => Err(format!(
+            "{}: {var}:{attr} is {other:?}, not text",
+            path.display()
+        )),
+        Some(Err(e)) => Err(fail(path, &format!("{var}:{attr}"), e)),
+        None => Err(format!(
+            "{}: {var} has no attribute '{attr}'",
+            path.display()
+        )),
+    }
+}
+
+/// Every 0-d variable of a file (the analysis' scalar results), by name, in file
+/// order.
+pub fn scalar_variables(path: &Path) -> Result<Vec<(String, f64)>, String> {
+    Ok(scalar_results(path)?
+        .into_iter()
+        .map(|s| (s.name, s.value))
+        .collect())
+}
+
+/// Every 0-d variable of a file with its units, long_name and comment, in file order.
+pub fn scalar_results(path: &Path) -> Result<Vec<super::results::Scalar>, String> {
+    let f = open(path)?;
+    let text = |v: &netcdf::Variable, name: &str| match v.attribute_value(name) {
+        Some(Ok(netcdf::AttributeValue::Str(s))) => Some(s),
+        _ => None,
+    };
+    f.variables()
+        .filter(|v| v.dimensions().is_empty())
+        .map(|v| {
+            let value = v
+                .get_value::<f64, _>(..)
+                .map_err(|e| fail(path, &v.name(), e))?;
+            Ok(super::results::Scalar {
+                name: v.name(),
+                units: text(&v, "units").unwrap_or_default(),
+                long_name: text(&v, "long_name").unwrap_or_default(),
+                value,
+                comment: text(&v, "comment"),
+            })
+        })
+        .collect()
 }
 
 /// The global attributes of a file as JSON values of the file's own types: text as

@@ -4,7 +4,7 @@
 //! caller's global attributes (program version, stage, key, parameters as YAML).
 //! float64 throughout, so a state read back is the state written, bit for bit.
 
-use super::netcdf_file::{add, create, fail, open, put, read_column, values};
+use super::netcdf_file::{add, annotate, create, fail, flags, open, put, read_column, values};
 use super::schema::{self, VarSpec};
 use crate::sph::Vector;
 use crate::sph::particles::{Particles, State};
@@ -12,29 +12,114 @@ use std::path::Path;
 
 fn write_tables(f: &mut netcdf::FileMut, path: &Path, tables: &[Table]) -> Result<(), String> {
     for t in tables {
-        let (col_dim, cols) = t.col_dim;
-        if f.dimension(col_dim).is_none() {
-            f.add_dimension(col_dim, cols)
-                .map_err(|e| fail(path, col_dim, e))?;
-        }
-        f.add_dimension(t.row_dim, t.data.len() / cols.max(1))
+        let row_len = t.row_len();
+        let rows = t.data.len().checked_div(row_len).unwrap_or(0);
+        f.add_dimension(t.row_dim, rows)
             .map_err(|e| fail(path, t.row_dim, e))?;
-        put(f, path, &t.spec, &[t.row_dim, col_dim], t.data)?;
+        let mut offset = 0;
+        for c in &t.columns {
+            let (dims, width) = match c.width {
+                Some((dim, n)) => {
+                    if f.dimension(dim).is_none() {
+                        f.add_dimension(dim, n).map_err(|e| fail(path, dim, e))?;
+                    }
+                    (vec![t.row_dim, dim], n)
+                }
+                None => (vec![t.row_dim], 1),
+            };
+            let data: Vec<f64> = t
+                .data
+                .chunks_exact(row_len)
+                .flat_map(|row| &row[offset..offset + width])
+                .copied()
+                .collect();
+            put(f, path, &c.spec, &dims, &data)?;
+            annotate(f, path, c.spec.name, c.attrs)?;
+            offset += width;
+        }
     }
     Ok(())
 }
 
-/// A table written beside the particles: rows x cols f64, row-major.
+/// One column of a [`Table`]: a variable on the table's row dimension, one value a row
+/// or (`width`) a run of values on a dimension of its own.
 #[derive(Clone, Debug)]
-pub struct Table<'a> {
+pub struct TableColumn<'a> {
     /// Name, units, long name.
     pub spec: VarSpec<'a>,
+    /// The dimension and length of a column with several values a row.
+    pub width: Option<(&'a str, usize)>,
+    /// Further CF attributes (axis, coordinates).
+    pub attrs: &'a [(&'a str, &'a str)],
+}
+
+impl<'a> TableColumn<'a> {
+    /// A column of one value a row.
+    pub fn scalar(spec: VarSpec<'a>) -> Self {
+        Self {
+            spec,
+            width: None,
+            attrs: &[],
+        }
+    }
+
+    /// A column of `n` values a row, on dimension `dim`.
+    pub fn wide(spec: VarSpec<'a>, dim: &'a str, n: usize) -> Self {
+        Self {
+            spec,
+            width: Some((dim, n)),
+            attrs: &[],
+        }
+    }
+}
+
+/// A table written beside the particles: rows of f64, row-major in memory, each
+/// column its own variable on the file's `row_dim`, so every variable has one meaning
+/// and one unit.
+#[derive(Clone, Debug)]
+pub struct Table<'a> {
     /// Row dimension name (e.g. "inclusion").
     pub row_dim: &'a str,
-    /// Column dimension name ("dim" for D-vectors) and its length.
-    pub col_dim: (&'a str, usize),
-    /// The data.
+    /// The columns, in row order.
+    pub columns: Vec<TableColumn<'a>>,
+    /// The data, row-major.
     pub data: &'a [f64],
+}
+
+impl Table<'_> {
+    /// Values in one row.
+    pub fn row_len(&self) -> usize {
+        self.columns
+            .iter()
+            .map(|c| c.width.map_or(1, |(_, n)| n))
+            .sum()
+    }
+}
+
+/// The rows of a table that [`write_state_with`] or [`write_snapshots`] wrote: the
+/// variables `names` (its columns, in row order) on dimension `row_dim`, interleaved
+/// back into rows.
+pub fn read_table(path: &Path, row_dim: &str, names: &[&str]) -> Result<Vec<f64>, String> {
+    let f = open(path)?;
+    let rows = f
+        .dimension(row_dim)
+        .map(|d| d.len())
+        .ok_or_else(|| format!("{}: no dimension '{row_dim}'", path.display()))?;
+    let columns: Vec<Vec<f64>> = names
+        .iter()
+        .map(|name| values(&f, path, name))
+        .collect::<Result<_, _>>()?;
+    let mut out = Vec::with_capacity(columns.iter().map(Vec::len).sum());
+    if rows == 0 {
+        return Ok(out);
+    }
+    let widths: Vec<usize> = columns.iter().map(|c| c.len() / rows).collect();
+    for r in 0..rows {
+        for (c, w) in columns.iter().zip(&widths) {
+            out.extend_from_slice(&c[r * w..(r + 1) * w]);
+        }
+    }
+    Ok(out)
 }
 
 /// Write `state` to `path` (replacing it), with `materials` (names, in id order) and
@@ -45,7 +130,7 @@ pub fn write_state<const D: usize>(
     materials: &[&str],
     globals: &[(&str, &str)],
 ) -> Result<(), String> {
-    write_state_with(path, state, materials, globals, &[])
+    write_state_with(path, state, materials, globals, &[], &[])
 }
 
 /// A new file with the global attributes every particle file carries and the
@@ -76,13 +161,15 @@ fn flat<const D: usize>(a: &[Vector<D>]) -> impl Iterator<Item = f64> + '_ {
     a.iter().flat_map(|v| v.iter().copied())
 }
 
-/// [`write_state`] plus tables of D-vectors (sphere centres and the like).
+/// [`write_state`] plus tables (sphere centres and the like) and scalar results as
+/// 0-d variables (the geometry's volume fractions).
 pub fn write_state_with<const D: usize>(
     path: &Path,
     state: &State<D>,
     materials: &[&str],
     globals: &[(&str, &str)],
     tables: &[Table],
+    scalars: &[(VarSpec, f64)],
 ) -> Result<(), String> {
     let p = &state.particles;
     let mut f = create_particle_file(path, materials, globals, p.len(), D)?;
@@ -104,16 +191,20 @@ pub fn write_state_with<const D: usize>(
         &vector_dims,
         &flat(&p.v).collect::<Vec<_>>(),
     )?;
-    put(&mut f, path, &schema::MASS, &["particle"], &p.m)?;
+    put(&mut f, path, &schema::mass(D), &["particle"], &p.m)?;
     put(&mut f, path, &schema::DENSITY, &["particle"], &p.rho)?;
     put(&mut f, path, &schema::TOTAL_ENERGY, &["particle"], &p.e_tot)?;
     put(&mut f, path, &schema::MATERIAL, &["particle"], &p.material)?;
+    flags(&mut f, path, schema::MATERIAL.name, materials)?;
+    for (spec, value) in scalars {
+        put(&mut f, path, spec, &[], &[*value])?;
+    }
     write_tables(&mut f, path, tables)
 }
 
 /// Write a snapshot file (replacing `path`): `count` states, loaded one at a time by
 /// `load(k)` so that memory holds one snapshot however many there are (the paper's
-/// scene has 24.3 M particles, about 2 GB a snapshot), on dimensions (snapshot,
+/// scene has 24.3 M particles, about 2 GB a snapshot), on dimensions (time,
 /// particle[, dim]); mass and material once, as they never change.
 pub fn write_snapshots<const D: usize>(
     path: &Path,
@@ -129,10 +220,11 @@ pub fn write_snapshots<const D: usize>(
     let first = load(0)?;
     let n = first.particles.len();
     let mut f = create_particle_file(path, materials, globals, n, D)?;
-    f.add_dimension("snapshot", count)
-        .map_err(|e| fail(path, "snapshot", e))?;
-    let (vector_dims, scalar_dims) = (["snapshot", "particle", "dim"], ["snapshot", "particle"]);
-    add(&mut f, path, &schema::SNAPSHOT_TIME, &["snapshot"])?;
+    let time = schema::SNAPSHOT_DIM;
+    f.add_dimension(time, count)
+        .map_err(|e| fail(path, time, e))?;
+    let (vector_dims, scalar_dims) = ([time, "particle", "dim"], [time, "particle"]);
+    add(&mut f, path, &schema::SNAPSHOT_TIME, &[time])?;
     add(&mut f, path, &schema::POSITION, &vector_dims)?;
     add(&mut f, path, &schema::VELOCITY, &vector_dims)?;
     add(&mut f, path, &schema::DENSITY, &scalar_dims)?;
@@ -140,7 +232,7 @@ pub fn write_snapshots<const D: usize>(
     put(
         &mut f,
         path,
-        &schema::MASS,
+        &schema::mass(D),
         &["particle"],
         &first.particles.m,
     )?;
@@ -151,6 +243,7 @@ pub fn write_snapshots<const D: usize>(
         &["particle"],
         &first.particles.material,
     )?;
+    flags(&mut f, path, schema::MATERIAL.name, materials)?;
     write_tables(&mut f, path, tables)?;
     let mut times = Vec::with_capacity(count);
     let mut next = Some(first);
@@ -177,7 +270,7 @@ pub fn write_snapshots<const D: usize>(
     }
     let mut t = f
         .variable_mut(schema::SNAPSHOT_TIME.name)
-        .ok_or_else(|| format!("{}: no variable snapshot_time", path.display()))?;
+        .ok_or_else(|| format!("{}: no variable time", path.display()))?;
     t.put_values(&times, ..)
         .map_err(|e| fail(path, schema::SNAPSHOT_TIME.name, e))
 }
@@ -219,7 +312,7 @@ fn read_particles<const D: usize>(
         return Err(format!("{}: a {dim}D state, expected {D}D", path.display()));
     }
     if let Some(k) = snapshot {
-        let count = len("snapshot")?;
+        let count = len(schema::SNAPSHOT_DIM)?;
         if k >= count {
             return Err(format!(
                 "{}: snapshot {k} asked, the file has {count}",

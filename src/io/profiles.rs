@@ -1,9 +1,9 @@
 //! Section-averaged profiles in NetCDF: every field of [`schema::PROFILE_VARS`] on
-//! (snapshot, x), the snapshot times and the bin centres, with the caller's global
+//! (time, x), the impact's dense series of them on (series_time, series_x), the snapshot times and the bin centres, with the caller's global
 //! attributes. float64, no time stamps, so equal inputs give byte-equal files.
 
 use super::netcdf_file::{open, values};
-use super::results::{Column, write_results};
+use super::results::{Column, Scalar, write_results};
 use super::schema;
 use std::path::Path;
 
@@ -30,19 +30,6 @@ impl ProfileSet {
     }
 }
 
-/// The names of the time-series variables: `series_` and the profile field's name.
-fn series_names() -> Vec<(String, String)> {
-    schema::PROFILE_VARS
-        .iter()
-        .map(|v| {
-            (
-                format!("series_{}", v.name),
-                format!("{} (time series)", v.long_name),
-            )
-        })
-        .collect()
-}
-
 /// Write `set` (the snapshots' profiles) and `series` (the impact's dense time series,
 /// on dimensions series and series_x) to `path` with the global attributes `globals`.
 pub fn write_profiles(
@@ -50,11 +37,12 @@ pub fn write_profiles(
     set: &ProfileSet,
     series: &ProfileSet,
     globals: &[(&str, &str)],
+    scalars: &[Scalar],
 ) -> Result<(), String> {
     let mut columns = vec![
         Column {
             spec: schema::SNAPSHOT_TIME,
-            dims: &["snapshot"],
+            dims: &[schema::SNAPSHOT_DIM],
             data: &set.times,
         },
         Column {
@@ -66,13 +54,13 @@ pub fn write_profiles(
     for (spec, data) in schema::PROFILE_VARS.iter().zip(&set.fields) {
         columns.push(Column {
             spec: *spec,
-            dims: &["snapshot", "x"],
+            dims: &[schema::SNAPSHOT_DIM, "x"],
             data,
         });
     }
     columns.push(Column {
         spec: schema::SERIES_TIME,
-        dims: &["series"],
+        dims: &[schema::SERIES_DIM],
         data: &series.times,
     });
     columns.push(Column {
@@ -80,43 +68,38 @@ pub fn write_profiles(
         dims: &["series_x"],
         data: &series.x,
     });
-    let names = series_names();
-    for ((spec, (name, long_name)), data) in
-        schema::PROFILE_VARS.iter().zip(&names).zip(&series.fields)
-    {
+    for (spec, data) in schema::SERIES_VARS.iter().zip(&series.fields) {
         columns.push(Column {
-            spec: schema::VarSpec {
-                name,
-                units: spec.units,
-                long_name,
-            },
-            dims: &["series", "series_x"],
+            spec: *spec,
+            dims: &[schema::SERIES_DIM, schema::SERIES_X.name],
             data,
         });
     }
     write_results(
         path,
         &[
-            ("snapshot", set.times.len()),
+            (schema::SNAPSHOT_DIM, set.times.len()),
             ("x", set.x.len()),
-            ("series", series.times.len()),
-            ("series_x", series.x.len()),
+            (schema::SERIES_DIM, series.times.len()),
+            (schema::SERIES_X.name, series.x.len()),
         ],
         globals,
-        &[],
+        scalars,
         &columns,
+        &[("x", "axis", "X"), (schema::SERIES_X.name, "axis", "X")],
     )
 }
 
-/// Read the time series that [`write_profiles`] wrote.
+/// Read the time series that [`write_profiles`] wrote, or the impact's (the same
+/// variables).
 pub fn read_series(path: &Path) -> Result<ProfileSet, String> {
     let f = open(path)?;
     Ok(ProfileSet {
         times: values(&f, path, schema::SERIES_TIME.name)?,
         x: values(&f, path, schema::SERIES_X.name)?,
-        fields: series_names()
+        fields: schema::SERIES_VARS
             .iter()
-            .map(|(name, _)| values(&f, path, name))
+            .map(|spec| values(&f, path, spec.name))
             .collect::<Result<_, _>>()?,
     })
 }
@@ -154,7 +137,7 @@ mod tests {
         let mut series = set.clone();
         series.times = vec![0.0, 0.5e-9, 1e-9];
         series.x = vec![0.5, 1.5];
-        write_profiles(&path, &set, &series, &[("stage", "average")]).unwrap();
+        write_profiles(&path, &set, &series, &[("stage", "average")], &[]).unwrap();
         assert_eq!(read_profiles(&path).unwrap(), set);
         assert_eq!(read_series(&path).unwrap(), series);
         assert_eq!(set.field("pressure_metal", 1), &[13.1, 14.1, 15.1]);
@@ -163,7 +146,7 @@ mod tests {
             x: vec![0.5],
             fields: vec![vec![]; schema::PROFILE_VARS.len()],
         };
-        write_profiles(&path, &with_gap, &empty, &[]).unwrap();
+        write_profiles(&path, &with_gap, &empty, &[], &[]).unwrap();
         assert_eq!(read_series(&path).unwrap(), empty);
         assert!(read_profiles(&path).unwrap().fields[1][2].is_nan());
     }

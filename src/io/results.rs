@@ -1,8 +1,9 @@
 //! Small result files (the analysis, a study's summary): named f64 variables on named
-//! dimensions, numeric scalars as global attributes beside the text ones, CF units and
-//! long_name on every variable, no time stamps. Read them back with [`super::netcdf_file`].
+//! dimensions, scalar results as 0-d variables, CF units and long_name on every
+//! variable (and any further attributes a caller gives one), text as global
+//! attributes, no time stamps. Read them back with [`super::netcdf_file`].
 
-use super::netcdf_file::{create, fail, put};
+use super::netcdf_file::{annotate, create, fail, put, put_scalar};
 use super::schema::VarSpec;
 use std::path::Path;
 
@@ -17,8 +18,27 @@ pub struct Column<'a> {
     pub data: &'a [f64],
 }
 
-/// Write a results file: `dims` (name, length), the text and numeric global
-/// attributes, and the columns. Written beside `path` under a temporary name and
+/// One scalar result, written as a 0-d variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scalar {
+    /// Variable name.
+    pub name: String,
+    /// CF units.
+    pub units: String,
+    /// CF long_name.
+    pub long_name: String,
+    /// The value (NaN where it is not measured).
+    pub value: f64,
+    /// Why it is not measured, or what else a reader must know: the variable's CF
+    /// `comment`.
+    pub comment: Option<String>,
+}
+
+/// A further attribute of a written variable: (variable, attribute, text).
+pub type VarAttr<'a> = (&'a str, &'a str, &'a str);
+
+/// Write a results file: `dims` (name, length), the text global attributes, the
+/// scalars, the columns and the further attributes `attrs` of columns. Written beside `path` under a temporary name and
 /// renamed over it, so a reader never sees half a file, and a file that something
 /// else holds open (a viewer; or, with HDF5's file locks, a process that inherited
 /// the descriptor of one that was reading it) is replaced rather than truncated: the
@@ -27,10 +47,13 @@ pub fn write_results(
     path: &Path,
     dims: &[(&str, usize)],
     text: &[(&str, &str)],
-    numbers: &[(String, f64)],
+    scalars: &[Scalar],
     columns: &[Column],
+    attrs: &[VarAttr],
 ) -> Result<(), String> {
-    crate::engine::atomic::replace_with(path, |tmp| write_file(tmp, dims, text, numbers, columns))
+    crate::engine::atomic::replace_with(path, |tmp| {
+        write_file(tmp, dims, text, scalars, columns, attrs)
+    })
 }
 
 /// [`write_results`] into `path` itself.
@@ -38,19 +61,31 @@ fn write_file(
     path: &Path,
     dims: &[(&str, usize)],
     text: &[(&str, &str)],
-    numbers: &[(String, f64)],
+    scalars: &[Scalar],
     columns: &[Column],
+    attrs: &[VarAttr],
 ) -> Result<(), String> {
     let mut f = create(path, text)?;
-    for (k, v) in numbers {
-        f.add_attribute(k, *v).map_err(|e| fail(path, k, e))?;
-    }
     for (name, len) in dims {
         f.add_dimension(name, *len)
             .map_err(|e| fail(path, name, e))?;
     }
     for c in columns {
         put(&mut f, path, &c.spec, c.dims, c.data)?;
+    }
+    for s in scalars {
+        let spec = VarSpec {
+            name: &s.name,
+            units: &s.units,
+            long_name: &s.long_name,
+        };
+        put_scalar(&mut f, path, &spec, s.value)?;
+        if let Some(comment) = &s.comment {
+            annotate(&mut f, path, &s.name, &[("comment", comment)])?;
+        }
+    }
+    for (var, name, text) in attrs {
+        annotate(&mut f, path, var, &[(name, text)])?;
     }
     f.close().map_err(|e| fail(path, "close", e))
 }
@@ -79,7 +114,7 @@ mod tests {
                 dims: &["run"],
                 data: &data,
             };
-            write_results(&path, &[("run", 1)], &[], &[], &[column])
+            write_results(&path, &[("run", 1)], &[], &[], &[column], &[])
         };
         write(1.0).unwrap();
         let held = netcdf::open(&path).unwrap();
@@ -108,18 +143,34 @@ mod tests {
             &path,
             &[("row", 2), ("col", 3)],
             &[("stage", "analysis"), ("phi", "0.25")],
-            &[("pressure".into(), 1.5e9)],
+            &[Scalar {
+                name: "pressure".into(),
+                units: "Pa".into(),
+                long_name: "a pressure".into(),
+                value: 1.5e9,
+                comment: Some("measured".into()),
+            }],
             &[Column {
                 spec,
                 dims: &["row", "col"],
                 data: &[1.0, 2.0, 3.0, 4.0, 5.0, f64::NAN],
             }],
+            &[("length", "axis", "X")],
         )
         .unwrap();
         let back = read_column(&path, "length").unwrap();
         assert_eq!(&back[..5], &[1.0, 2.0, 3.0, 4.0, 5.0]);
         assert!(back[5].is_nan());
         assert_eq!(read_number(&path, "pressure").unwrap(), 1.5e9);
+        let f = netcdf::open(&path).unwrap();
+        let text = |var: &str, name: &str| match f.variable(var).unwrap().attribute_value(name) {
+            Some(Ok(netcdf::AttributeValue::Str(s))) => s,
+            other => panic!("{var}:{name} is {other:?}"),
+        };
+        assert_eq!(text("pressure", "units"), "Pa");
+        assert_eq!(text("pressure", "comment"), "measured");
+        assert_eq!(text("length", "axis"), "X");
+        drop(f);
         assert_eq!(read_number(&path, "phi").unwrap(), 0.25);
         assert!(
             read_number(&path, "stage")

@@ -24,12 +24,25 @@ pub const VELOCITY: VarSpec<'static> = VarSpec {
     units: "m s-1",
     long_name: "particle velocity",
 };
-/// Mass (per unit area in 1D, per unit length in 2D).
+/// Mass (per unit area in 1D, per unit length in 2D; [`mass`] gives each its units).
 pub const MASS: VarSpec<'static> = VarSpec {
     name: "mass",
     units: "kg",
-    long_name: "particle mass (kg m-2 in 1D, kg m-1 in 2D)",
+    long_name: "particle mass (per unit cross-section area in 1D, per unit depth in 2D)",
 };
+
+/// [`MASS`] with the units of a `dims`-dimensional scene: kg m-2 in 1D, kg m-1 in 2D,
+/// kg in 3D.
+pub fn mass(dims: usize) -> VarSpec<'static> {
+    VarSpec {
+        units: match dims {
+            1 => "kg m-2",
+            2 => "kg m-1",
+            _ => "kg",
+        },
+        ..MASS
+    }
+}
 /// Density.
 pub const DENSITY: VarSpec<'static> = VarSpec {
     name: "density",
@@ -42,12 +55,20 @@ pub const TOTAL_ENERGY: VarSpec<'static> = VarSpec {
     units: "J kg-1",
     long_name: "specific internal plus kinetic energy",
 };
-/// Material id (index into the file's `materials` attribute).
+/// Material id (index into the file's `materials` attribute; the variable also carries
+/// CF's flag_values and flag_meanings, so a reader sees the names).
 pub const MATERIAL: VarSpec<'static> = VarSpec {
     name: "material",
     units: "1",
-    long_name: "material index into the global attribute materials",
+    long_name: "material of each particle",
 };
+
+/// The dimension of the snapshots: named for its coordinate variable
+/// [`SNAPSHOT_TIME`], so that xarray selects a snapshot by its time.
+pub const SNAPSHOT_DIM: &str = "time";
+
+/// The dimension of the dense time series, named for its coordinate [`SERIES_TIME`].
+pub const SERIES_DIM: &str = "series_time";
 /// Simulated time of the state.
 pub const TIME: VarSpec<'static> = VarSpec {
     name: "time",
@@ -62,33 +83,77 @@ pub const INCLUSION_CENTRES: VarSpec<'static> = VarSpec {
     long_name: "centre of each metal inclusion",
 };
 
+/// The metal volume fraction the geometry was asked for.
+pub const PHI_REQUESTED: VarSpec<'static> = VarSpec {
+    name: "phi_requested",
+    units: "1",
+    long_name: "metal volume fraction requested",
+};
+
+/// The metal volume fraction of the particles placed (the lattice rounds each sphere).
+pub const PHI_REALISED: VarSpec<'static> = VarSpec {
+    name: "phi_realised",
+    units: "1",
+    long_name: "metal volume fraction of the particles placed",
+};
+
 /// Every particle variable, in file order.
 pub const PARTICLE_VARS: [VarSpec<'static>; 6] =
     [POSITION, VELOCITY, MASS, DENSITY, TOTAL_ENERGY, MATERIAL];
 
-/// Per-step history of the impact (columns named in its long_name).
-pub const HISTORY: VarSpec<'static> = VarSpec {
-    name: "history",
-    units: "mixed (see long_name)",
-    long_name: "per step: t (s), dt (s), wall force x low and high (N per m^(3-D)), wall work low and high (J per m^(3-D)), total energy (J per m^(3-D)), total x momentum (kg m s-1 per m^(3-D))",
-};
+/// `units` of an extensive quantity of a `dims`-dimensional scene, which is per m^2
+/// of cross-section in 1D and per m of depth in 2D: the three units in 1D, 2D, 3D order.
+pub fn per_extent(dims: usize, units: [&'static str; 3]) -> &'static str {
+    units[dims.clamp(1, 3) - 1]
+}
 
-/// The impact's time series of section-averaged profiles, one row per record: t (s),
-/// then each field of [`PROFILE_VARS`] over every bin in turn (the average stage
-/// writes them out as `series_*` variables on (series, series_x)).
-pub const SERIES: VarSpec<'static> = VarSpec {
-    name: "series",
-    units: "mixed (see long_name)",
-    long_name: "per record: t (s), then each section-averaged profile field (as in the average stage) over every bin of width impact.series_bin_width",
-};
-
-/// A window scene's record of its edges and books, one row per step (the columns of
-/// `stages::window::WINDOW_COLS`).
-pub const WINDOW: VarSpec<'static> = VarSpec {
-    name: "window",
-    units: "mixed (see long_name)",
-    long_name: "per step: t (s), piston position (m), piston velocity (m s-1), right wall position (m), particles held, next lattice layer to enter, next particle identity, then mass (kg), x momentum (kg m s-1) and total energy (J) entered, and the same left (cumulative, per m^(3-D)), then the medium beyond the piston (kind: material id, or -1 for a mixture on its acoustic line; then density, energy, pressure, velocity, or pressure, velocity, impedance), then the buffer behind the window: the pressure its edge is held at (Pa), the speed its waves move at relative to the edge (m s-1), the time it was last cut (s) and the pressure (Pa) and x velocity (m s-1) its delay line starts from, each NaN while the piston stands",
-};
+/// The per-step history of the impact, one variable per column on dimension `step`.
+pub fn history_columns(dims: usize) -> [VarSpec<'static>; 8] {
+    let force = per_extent(dims, ["N m-2", "N m-1", "N"]);
+    let energy = per_extent(dims, ["J m-2", "J m-1", "J"]);
+    [
+        VarSpec {
+            name: "step_time",
+            units: "s",
+            long_name: "simulated time at the end of each step",
+        },
+        VarSpec {
+            name: "step_dt",
+            units: "s",
+            long_name: "time step",
+        },
+        VarSpec {
+            name: "wall_force_low",
+            units: force,
+            long_name: "mean x force on the particles from the wall at low x over the step",
+        },
+        VarSpec {
+            name: "wall_force_high",
+            units: force,
+            long_name: "mean x force on the particles from the wall at high x over the step",
+        },
+        VarSpec {
+            name: "wall_work_low",
+            units: energy,
+            long_name: "work done on the particles by the wall at low x during the step",
+        },
+        VarSpec {
+            name: "wall_work_high",
+            units: energy,
+            long_name: "work done on the particles by the wall at high x during the step",
+        },
+        VarSpec {
+            name: "total_energy",
+            units: energy,
+            long_name: "total energy of the particles",
+        },
+        VarSpec {
+            name: "total_momentum_x",
+            units: per_extent(dims, ["kg m-1 s-1", "kg s-1", "kg m s-1"]),
+            long_name: "total x momentum of the particles",
+        },
+    ]
+}
 
 /// The identity (order of entry) of each particle a window holds.
 pub const WINDOW_IDENTITY: VarSpec<'static> = VarSpec {
@@ -112,7 +177,7 @@ pub const CARRIED_SUMMARY: VarSpec<'static> = VarSpec {
     long_name: "of the carried rates: signal, pair and density time scales (s), each with its particle (-1 for none), then each wall's force (N per m^(3-D), one per axis) and power (W per m^(3-D))",
 };
 
-/// Times of the time-series records.
+/// Times of the time-series records: the coordinate variable of [`SERIES_DIM`].
 pub const SERIES_TIME: VarSpec<'static> = VarSpec {
     name: "series_time",
     units: "s",
@@ -147,9 +212,9 @@ pub const SERIES_FRONT_EXACT: VarSpec<'static> = VarSpec {
     long_name: "shock front position from the Hugoniots at each time-series record",
 };
 
-/// Snapshot times.
+/// Snapshot times: the coordinate variable of [`SNAPSHOT_DIM`].
 pub const SNAPSHOT_TIME: VarSpec<'static> = VarSpec {
-    name: "snapshot_time",
+    name: "time",
     units: "s",
     long_name: "simulated time of each snapshot",
 };
@@ -221,6 +286,66 @@ pub const PROFILE_VARS: [VarSpec<'static>; 11] = [
     },
 ];
 
+/// The impact's dense time series of [`PROFILE_VARS`], on (series_time, series_x),
+/// as the impact and the average stage write it.
+pub const SERIES_VARS: [VarSpec<'static>; 11] = [
+    VarSpec {
+        name: "series_pressure_fluid",
+        units: "Pa",
+        long_name: "volume-weighted pressure of the fluid phase (time series)",
+    },
+    VarSpec {
+        name: "series_pressure_metal",
+        units: "Pa",
+        long_name: "volume-weighted pressure of the metal phase (time series)",
+    },
+    VarSpec {
+        name: "series_pressure_mixture",
+        units: "Pa",
+        long_name: "volume-weighted pressure of the mixture (time series)",
+    },
+    VarSpec {
+        name: "series_density_fluid",
+        units: "kg m-3",
+        long_name: "density of the fluid phase (its mass over its volume) (time series)",
+    },
+    VarSpec {
+        name: "series_density_metal",
+        units: "kg m-3",
+        long_name: "density of the metal phase (its mass over its volume) (time series)",
+    },
+    VarSpec {
+        name: "series_density_mixture",
+        units: "kg m-3",
+        long_name: "density of the mixture (mass over volume) (time series)",
+    },
+    VarSpec {
+        name: "series_velocity_x_fluid",
+        units: "m s-1",
+        long_name: "mass-weighted x velocity of the fluid phase (u_f) (time series)",
+    },
+    VarSpec {
+        name: "series_velocity_x_metal",
+        units: "m s-1",
+        long_name: "mass-weighted x velocity of the metal phase (u_M) (time series)",
+    },
+    VarSpec {
+        name: "series_velocity_x_mixture",
+        units: "m s-1",
+        long_name: "mass-weighted x velocity of the mixture (time series)",
+    },
+    VarSpec {
+        name: "series_volume_fraction_fluid",
+        units: "1",
+        long_name: "volume fraction of the fluid phase (time series)",
+    },
+    VarSpec {
+        name: "series_volume_fraction_metal",
+        units: "1",
+        long_name: "volume fraction of the metal phase (time series)",
+    },
+];
+
 /// Analysis: slip threshold as a fraction of v0.
 pub const THRESHOLD: VarSpec<'static> = VarSpec {
     name: "threshold",
@@ -242,11 +367,47 @@ pub const FRONT_POSITION_EXACT: VarSpec<'static> = VarSpec {
     long_name: "shock front position from the Hugoniots",
 };
 
-/// Analysis: distance behind the front over which |u_f - u_M| exceeds threshold * v0, in D.
+/// Analysis: distance behind the front over which |u_f - u_M| exceeds threshold * v0,
+/// in sphere diameters D (the file gives it the units of D in metres).
 pub const RELAXATION_LENGTH: VarSpec<'static> = VarSpec {
     name: "relaxation_length",
     units: "1",
-    long_name: "distance behind the front over which |u_f - u_M| exceeds threshold * v0, in D",
+    long_name: "distance behind the front over which |u_f - u_M| exceeds threshold * v0, in sphere diameters",
+};
+
+/// Analysis: [`RELAXATION_LENGTH`] at the reference snapshot.
+pub const REFERENCE_RELAXATION_LENGTH: VarSpec<'static> = VarSpec {
+    name: "reference_relaxation_length",
+    units: "1",
+    long_name: "relaxation length at the reference snapshot, in sphere diameters",
+};
+
+/// Analysis: whether [`REFERENCE_RELAXATION_LENGTH`] is only a lower bound.
+pub const REFERENCE_RELAXATION_LENGTH_AT_LEAST: VarSpec<'static> = VarSpec {
+    name: "reference_relaxation_length_is_lower_bound",
+    units: "1",
+    long_name: "1 where the reference snapshot's relaxation length is only a lower bound",
+};
+
+/// Analysis: the mean relaxation length over the clean snapshots that see the zone.
+pub const RELAXATION_LENGTH_MEAN: VarSpec<'static> = VarSpec {
+    name: "relaxation_length_mean",
+    units: "1",
+    long_name: "mean relaxation length over the clean snapshots that see the whole zone, in sphere diameters",
+};
+
+/// Analysis: the standard deviation of those snapshots' lengths.
+pub const RELAXATION_LENGTH_SD: VarSpec<'static> = VarSpec {
+    name: "relaxation_length_sd",
+    units: "1",
+    long_name: "standard deviation of the relaxation length over those snapshots, in sphere diameters",
+};
+
+/// Analysis: how many snapshots the mean is over.
+pub const RELAXATION_LENGTH_SNAPSHOTS: VarSpec<'static> = VarSpec {
+    name: "relaxation_length_snapshots",
+    units: "1",
+    long_name: "number of clean snapshots that see the whole zone",
 };
 
 /// Analysis: 1 where a wave reflected from a wall may have reached the front or the zone behind it.
@@ -333,3 +494,18 @@ pub const RESOLUTION_LIMITED: VarSpec<'static> = VarSpec {
     units: "1",
     long_name: "1 where under 5 % of the metal behind the front has no fluid within 1.5 lattice spacings (sheets at most two particles thick), so the relaxation lengths are resolution-limited",
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each series variable is its profile field's, named and described to match.
+    #[test]
+    fn series_vars_follow_the_profile_vars() {
+        for (s, p) in SERIES_VARS.iter().zip(PROFILE_VARS) {
+            assert_eq!(s.name, format!("series_{}", p.name));
+            assert_eq!(s.units, p.units);
+            assert_eq!(s.long_name, format!("{} (time series)", p.long_name));
+        }
+    }
+}

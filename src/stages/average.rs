@@ -7,14 +7,13 @@
 //! writes out the impact's dense time series of the same fields (`series_*` on
 //! (series, series_x)), which the x-t diagram is drawn from.
 
-use super::series::decode;
 use super::{as_pairs, output_attributes, scene};
 use crate::config::{AverageParams, PipelineConfig};
 use crate::engine::stage::{Stage, StageContext};
-use crate::io::netcdf_file::read_column;
 use crate::io::particle_states::{read_snapshot, snapshot_times};
-use crate::io::profiles::{ProfileSet, write_profiles};
-use crate::io::schema::{self, PROFILE_VARS};
+use crate::io::profiles::{ProfileSet, read_series, write_profiles};
+use crate::io::results::Scalar;
+use crate::io::schema::PROFILE_VARS;
 use crate::sph::particles::{Materials, State};
 
 /// The average stage.
@@ -170,18 +169,22 @@ impl AverageStage {
             x: bins.centres(),
             fields,
         };
-        let series = decode(
-            &read_column(impact, schema::SERIES.name)?,
-            &Bins::of(&self.config, self.config.impact.series_bin_width),
+        let series = read_series(impact)?;
+        let attrs = output_attributes(self.name(), ctx.key, &self.params, &[])?;
+        let width = Scalar {
+            name: "bin_width".into(),
+            units: "m".into(),
+            long_name: "width of the averaging bins along x".into(),
+            value: bins.width,
+            comment: None,
+        };
+        write_profiles(
+            &ctx.output_path(self),
+            &set,
+            &series,
+            &as_pairs(&attrs),
+            &[width],
         )
-        .map_err(|e| format!("{}: {e}", impact.display()))?;
-        let attrs = output_attributes(
-            self.name(),
-            ctx.key,
-            &self.params,
-            &[("bin_width_m", format!("{:e}", bins.width))],
-        )?;
-        write_profiles(&ctx.output_path(self), &set, &series, &as_pairs(&attrs))
     }
 }
 
@@ -190,7 +193,8 @@ impl Stage for AverageStage {
         "average"
     }
     fn version(&self) -> u32 {
-        1
+        // 2: CF layout: time coordinates, the bin width as a variable (CHANGELOG.md).
+        2
     }
     fn params(&self) -> serde_yaml::Value {
         serde_yaml::to_value(&self.params).expect("parameters serialise")

@@ -14,7 +14,7 @@ use super::inclusions::CentreIndex;
 use super::{as_pairs, output_attributes};
 use crate::config::{GeometryParams, PipelineConfig};
 use crate::engine::stage::{Stage, StageContext};
-use crate::io::particle_states::{Table, write_state_with};
+use crate::io::particle_states::{Table, TableColumn, write_state_with};
 use crate::io::schema;
 use crate::physics::material::Material;
 use crate::sph::Vector;
@@ -259,26 +259,21 @@ impl GeometryStage {
         };
         let (state, realised) = build_scene::<D>(g, &self.fluid, &self.metal, &centres)?;
         let flat: Vec<f64> = centres.iter().flat_map(|c| c.iter().copied()).collect();
-        let attrs = output_attributes(
-            self.name(),
-            ctx.key,
-            &self.params(),
-            &[
-                ("phi_requested", g.phi.to_string()),
-                ("phi_realised", realised.to_string()),
-            ],
-        )?;
+        let attrs = output_attributes(self.name(), ctx.key, &self.params(), &[])?;
         write_state_with(
             &ctx.output_path(self),
             &state,
             &[&self.fluid.name, &self.metal.name],
             &as_pairs(&attrs),
             &[Table {
-                spec: schema::INCLUSION_CENTRES,
                 row_dim: "inclusion",
-                col_dim: ("dim", D),
+                columns: vec![TableColumn::wide(schema::INCLUSION_CENTRES, "dim", D)],
                 data: &flat,
             }],
+            &[
+                (schema::PHI_REQUESTED, g.phi),
+                (schema::PHI_REALISED, realised),
+            ],
         )
     }
 }
@@ -288,7 +283,9 @@ impl Stage for GeometryStage {
         "geometry"
     }
     fn version(&self) -> u32 {
-        1
+        // 2: CF layout: phi as numbers, mass units by dimension, material flags
+        //    (CHANGELOG.md).
+        2
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");

@@ -26,9 +26,12 @@ use crate::config::{
 };
 use crate::engine::stage::{Breakdown, Stage, StageContext, StageError};
 use crate::engine::work::{self, Verdict};
-use crate::io::netcdf_file::read_column;
-use crate::io::particle_states::{Table, read_state, write_snapshots, write_state_with};
+use crate::io::netcdf_file::{dimension_lengths, read_column};
+use crate::io::particle_states::{
+    Table, TableColumn, read_state, read_table, write_snapshots, write_state_with,
+};
 use crate::io::schema;
+use crate::io::schema::VarSpec;
 use crate::physics::mixture::contact_time;
 use crate::sph::Vector;
 use crate::sph::guard::PhysicsError;
@@ -75,6 +78,8 @@ struct Recorder<'a, const D: usize> {
     /// The leapfrog's carried rates as columns ([`Carried::to_columns`]), set before a
     /// step that writes a checkpoint.
     carried: Option<(Vec<f64>, Vec<f64>)>,
+    /// The names and units of the tables' columns.
+    columns: TableNames,
 }
 
 fn checkpoint_paths(work: &Path, step: u64) -> (PathBuf, PathBuf) {
@@ -86,27 +91,56 @@ fn checkpoint_paths(work: &Path, step: u64) -> (PathBuf, PathBuf) {
 
 impl<const D: usize> Recorder<'_, D> {
     /// The history and the time series (and a window's rows), as written to
-    /// checkpoints and the output.
+    /// checkpoints and the output, each column a variable of its own; the series on
+    /// (series_time, series_x) as the average stage writes it.
     fn tables(&self) -> Vec<Table<'_>> {
+        let names = &self.columns;
+        let bins = self.series.bins();
+        let mut series = vec![TableColumn::scalar(schema::SERIES_TIME)];
+        series.extend(
+            names
+                .series
+                .iter()
+                .map(|spec| TableColumn::wide(*spec, schema::SERIES_X.name, bins)),
+        );
         let mut tables = vec![
             Table {
-                spec: schema::HISTORY,
                 row_dim: "step",
-                col_dim: ("history_field", HISTORY_COLS),
+                columns: names
+                    .history
+                    .iter()
+                    .map(|spec| TableColumn {
+                        attrs: STEP_COORDINATE,
+                        ..TableColumn::scalar(*spec)
+                    })
+                    .collect(),
                 data: &self.history,
             },
             Table {
-                spec: schema::SERIES,
-                row_dim: "series_record",
-                col_dim: ("series_value", self.series.row_len()),
+                row_dim: schema::SERIES_X.name,
+                columns: vec![TableColumn {
+                    attrs: X_AXIS,
+                    ..TableColumn::scalar(schema::SERIES_X)
+                }],
+                data: &names.series_x,
+            },
+            Table {
+                row_dim: schema::SERIES_DIM,
+                columns: series,
                 data: &self.series.rows,
             },
         ];
         if let Some(w) = &self.window {
             tables.push(Table {
-                spec: schema::WINDOW,
                 row_dim: "window_record",
-                col_dim: ("window_field", WINDOW_COLS),
+                columns: names
+                    .window
+                    .iter()
+                    .map(|spec| TableColumn {
+                        attrs: WINDOW_COORDINATE,
+                        ..TableColumn::scalar(*spec)
+                    })
+                    .collect(),
                 data: &w.rows,
             });
         }
@@ -122,15 +156,21 @@ impl<const D: usize> Recorder<'_, D> {
         }
         if let Some((rates, summary)) = &self.carried {
             tables.push(Table {
-                spec: schema::CARRIED_RATES,
                 row_dim: "carried_particle",
-                col_dim: ("carried_rate", Carried::<D>::RATE_COLS),
+                columns: vec![TableColumn::wide(
+                    schema::CARRIED_RATES,
+                    "carried_rate",
+                    Carried::<D>::RATE_COLS,
+                )],
                 data: rates,
             });
             tables.push(Table {
-                spec: schema::CARRIED_SUMMARY,
                 row_dim: "carried_summary_row",
-                col_dim: ("carried_summary_value", Carried::<D>::SUMMARY_LEN),
+                columns: vec![TableColumn::wide(
+                    schema::CARRIED_SUMMARY,
+                    "carried_summary_value",
+                    Carried::<D>::SUMMARY_LEN,
+                )],
                 data: summary,
             });
         }
@@ -151,6 +191,7 @@ impl<const D: usize> Recorder<'_, D> {
                 &self.names,
                 &[("stage", "impact checkpoint")],
                 &self.checkpoint_tables(),
+                &[],
             )
         })?;
         // The new checkpoint is complete: older ones may go.
@@ -222,10 +263,54 @@ fn breakdown<const D: usize>(e: &PhysicsError, state: &State<D>) -> Breakdown {
 /// The window's particle identities as a table (one column).
 fn identities(ids: &[f64]) -> Table<'_> {
     Table {
-        spec: schema::WINDOW_IDENTITY,
         row_dim: "window_particle",
-        col_dim: ("window_identity_field", 1),
+        columns: vec![TableColumn::scalar(schema::WINDOW_IDENTITY)],
         data: ids,
+    }
+}
+
+/// The per-step history of an impact output, rows of the columns of
+/// [`schema::history_columns`], read back from their named variables.
+pub fn read_history(impact: &Path) -> Result<Vec<f64>, String> {
+    let [dims] = dimension_lengths(impact, ["dim"])?;
+    read_table(
+        impact,
+        "step",
+        &schema::history_columns(dims).map(|c| c.name),
+    )
+}
+
+/// The history's columns are functions of its time.
+const STEP_COORDINATE: &[(&str, &str)] = &[("coordinates", "step_time")];
+/// The window's columns are functions of its time.
+const WINDOW_COORDINATE: &[(&str, &str)] = &[("coordinates", "window_time")];
+/// A bin-centre coordinate runs along x.
+const X_AXIS: &[(&str, &str)] = &[("axis", "X")];
+
+/// The names and units of the tables' columns for a `D`-dimensional scene, and the
+/// series' bin centres: what [`Recorder::tables`] borrows.
+struct TableNames {
+    history: [VarSpec<'static>; HISTORY_COLS],
+    series: Vec<VarSpec<'static>>,
+    series_x: Vec<f64>,
+    window: [VarSpec<'static>; WINDOW_COLS],
+}
+
+impl TableNames {
+    fn new(dims: usize, series_x: Vec<f64>) -> Self {
+        Self {
+            history: schema::history_columns(dims),
+            series: schema::SERIES_VARS.to_vec(),
+            series_x,
+            window: window::window_columns(dims),
+        }
+    }
+
+    /// The series' column names, in row order (after its time).
+    fn series_names(&self) -> Vec<&'static str> {
+        std::iter::once(schema::SERIES_TIME.name)
+            .chain(self.series.iter().map(|v| v.name))
+            .collect()
     }
 }
 
@@ -321,11 +406,12 @@ fn newest_checkpoint<const D: usize>(
             return None;
         }
         let state = read_state::<D>(&nc).ok()?;
-        let history = read_column(&nc, schema::HISTORY.name).ok()?;
-        let series = read_column(&nc, schema::SERIES.name).ok()?;
+        let names = TableNames::new(D, vec![]);
+        let history = read_table(&nc, "step", &names.history.map(|c| c.name)).ok()?;
+        let series = read_table(&nc, schema::SERIES_DIM, &names.series_names()).ok()?;
         let window = if window {
             Some((
-                read_column(&nc, schema::WINDOW.name).ok()?,
+                read_table(&nc, "window_record", &names.window.map(|c| c.name)).ok()?,
                 read_column(&nc, schema::WINDOW_IDENTITY.name).ok()?,
             ))
         } else {
@@ -482,8 +568,10 @@ impl ImpactStage {
             Some(w) => w.start_time()?,
             None => 0.0,
         };
+        let bins = Bins::of(&self.config, p.series_bin_width);
+        let bins_centres = bins.centres();
         let mut series = SeriesRecorder::new(
-            Bins::of(&self.config, p.series_bin_width),
+            bins,
             materials.clone(),
             (start, p.t_end),
             p.series_count,
@@ -555,6 +643,7 @@ impl ImpactStage {
             crossed: None,
             window,
             carried: None,
+            columns: TableNames::new(D, bins_centres),
         };
         for (k, &target) in targets.iter().enumerate() {
             let snap = snapshot(k);
@@ -577,7 +666,7 @@ impl ImpactStage {
                 (None, None) => (&state, None),
             };
             work::write_checked(&snap, |tmp| {
-                write_state_with(tmp, shown, &names, &[], ids.as_slice())
+                write_state_with(tmp, shown, &names, &[], ids.as_slice(), &[])
             })?;
         }
         recorder.progress.finish();
@@ -632,7 +721,8 @@ impl Stage for ImpactStage {
         // One line per bump; the whole history is in CHANGELOG.md.
         // 2: in 1D two particles passing through each other end the run.
         // 3: pairs visited once, from sorted forward lists: other last bits.
-        3
+        // 4: CF layout: time coordinates, one variable per table column.
+        4
     }
     fn params(&self) -> serde_yaml::Value {
         let mut params = serde_yaml::to_value(&self.params).expect("parameters serialise");

@@ -164,7 +164,8 @@ impl Stage for RelaxStage {
     fn version(&self) -> u32 {
         // 2: pairs visited once, from sorted forward lists: other last bits
         //    (CHANGELOG.md).
-        2
+        // 3: CF layout: mass units by dimension, material flags.
+        3
     }
     fn params(&self) -> serde_yaml::Value {
         serde_yaml::to_value(&self.params).expect("parameters serialise")

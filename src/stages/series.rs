@@ -49,6 +49,11 @@ impl SeriesRecorder {
         }
     }
 
+    /// Bins along x.
+    pub fn bins(&self) -> usize {
+        self.bins.count
+    }
+
     /// Values in one row.
     pub fn row_len(&self) -> usize {
         1 + PROFILE_VARS.len() * self.bins.count

@@ -40,6 +40,9 @@
 use super::geometry::{fill_layers, initial_layers, lattice_shape, place_inclusions};
 use super::inclusions::CentreIndex;
 use crate::config::{GeometryParams, Outflow, WindowParams};
+use crate::io::netcdf_file::dimension_lengths;
+use crate::io::particle_states::read_table;
+use crate::io::schema::{VarSpec, per_extent};
 use crate::physics::hugoniot::shock_from_reference;
 use crate::physics::kernel::WendlandC2;
 use crate::physics::material::Material;
@@ -47,6 +50,7 @@ use crate::physics::mixture::{contact_time, shock_from_state};
 use crate::sph::Vector;
 use crate::sph::domain::{Axis, Domain, Wall};
 use crate::sph::particles::{Particles, State};
+use std::path::Path;
 
 /// Columns of one window row, in order: t (s), piston position (m), piston velocity
 /// (m/s), right wall position (m), particles held, next lattice layer to enter, next
@@ -56,7 +60,137 @@ use crate::sph::particles::{Particles, State};
 /// window was last held at, the speed its waves move at relative to the window's edge,
 /// the time it was last cut and the pressure and x velocity its delay line starts from
 /// (NaN while the piston stands).
-pub const WINDOW_COLS: usize = 23;
+pub const WINDOW_COLS: usize = 24;
+
+/// The column of a window row holding the cumulative mass that left.
+pub const LEFT_MASS_COL: usize = 10;
+
+/// The first column of a window row that records the buffer (its edge pressure; NaN
+/// while the piston stands).
+pub const BUFFER_COL: usize = 19;
+
+/// The window's rows as named variables on dimension `window_record`, one per column
+/// of [`WINDOW_COLS`], with the units of a `dims`-dimensional scene.
+pub fn window_columns(dims: usize) -> [VarSpec<'static>; WINDOW_COLS] {
+    let mass = per_extent(dims, ["kg m-2", "kg m-1", "kg"]);
+    let momentum = per_extent(dims, ["kg m-1 s-1", "kg s-1", "kg m s-1"]);
+    let energy = per_extent(dims, ["J m-2", "J m-1", "J"]);
+    let spec = |name, units, long_name| VarSpec {
+        name,
+        units,
+        long_name,
+    };
+    [
+        spec(
+            "window_time",
+            "s",
+            "simulated time of each window record (the start, then the end of each step)",
+        ),
+        spec(
+            "piston_position",
+            "m",
+            "x of the piston behind the window (NaN while none stands)",
+        ),
+        spec(
+            "piston_velocity",
+            "m s-1",
+            "x velocity of the piston behind the window",
+        ),
+        spec(
+            "right_wall_position",
+            "m",
+            "x of the window's edge ahead, moving with the undisturbed suspension",
+        ),
+        spec("particles_held", "1", "particles in the window"),
+        spec(
+            "next_layer",
+            "1",
+            "index of the next lattice layer to enter the window",
+        ),
+        spec(
+            "next_identity",
+            "1",
+            "identity the next particle to enter will take",
+        ),
+        spec(
+            "mass_entered",
+            mass,
+            "mass that entered the window, cumulative",
+        ),
+        spec(
+            "momentum_x_entered",
+            momentum,
+            "x momentum that entered the window, cumulative",
+        ),
+        spec(
+            "energy_entered",
+            energy,
+            "total energy that entered the window, cumulative",
+        ),
+        spec("mass_left", mass, "mass that left the window, cumulative"),
+        spec(
+            "momentum_x_left",
+            momentum,
+            "x momentum that left the window, cumulative",
+        ),
+        spec(
+            "energy_left",
+            energy,
+            "total energy that left the window, cumulative",
+        ),
+        spec(
+            "beyond_material",
+            "1",
+            "the medium beyond the piston: its material id, or -1 for a mixture on its acoustic line",
+        ),
+        spec(
+            "beyond_density",
+            "kg m-3",
+            "density of the material beyond the piston (NaN for a mixture)",
+        ),
+        spec(
+            "beyond_specific_internal_energy",
+            "J kg-1",
+            "specific internal energy of the material beyond the piston (NaN for a mixture)",
+        ),
+        spec(
+            "beyond_pressure",
+            "Pa",
+            "pressure of the medium beyond the piston",
+        ),
+        spec(
+            "beyond_velocity_x",
+            "m s-1",
+            "x velocity of the medium beyond the piston",
+        ),
+        spec(
+            "beyond_impedance",
+            "kg m-2 s-1",
+            "acoustic impedance of the mixture beyond the piston (NaN for one material)",
+        ),
+        spec(
+            "buffer_pressure",
+            "Pa",
+            "pressure the buffer's edge behind the window is held at (NaN while the piston stands)",
+        ),
+        spec(
+            "buffer_wave_speed",
+            "m s-1",
+            "speed of the buffer's waves relative to its edge",
+        ),
+        spec("buffer_cut_time", "s", "time the buffer was last cut"),
+        spec(
+            "buffer_cut_pressure",
+            "Pa",
+            "pressure the buffer's delay line starts from",
+        ),
+        spec(
+            "buffer_cut_velocity_x",
+            "m s-1",
+            "x velocity the buffer's delay line starts from",
+        ),
+    ]
+}
 
 /// A particle counts as disturbed (behind the front) when its x velocity differs from
 /// the undisturbed -v0 by more than this share of v0.
@@ -149,21 +283,23 @@ impl Beyond {
         }
     }
 
-    /// The columns of a window row that record it: kind (0 material, 1 acoustic), then
-    /// four numbers.
-    fn as_row(&self) -> [f64; 5] {
+    /// The columns of a window row that record it, each of one meaning: material id
+    /// (-1 for a mixture), density, specific internal energy, pressure, x velocity,
+    /// impedance; NaN where a kind has no such number.
+    fn as_row(&self) -> [f64; 6] {
+        let nan = f64::NAN;
         match *self {
-            Beyond::Material { id, rho, e, p, u } => [f64::from(id), rho, e, p, u],
-            Beyond::Acoustic { p, u, z } => [-1.0, p, u, z, 0.0],
+            Beyond::Material { id, rho, e, p, u } => [f64::from(id), rho, e, p, u, nan],
+            Beyond::Acoustic { p, u, z } => [-1.0, nan, nan, p, u, z],
         }
     }
 
     fn from_row(r: &[f64]) -> Self {
         if r[0] < 0.0 {
             Beyond::Acoustic {
-                p: r[1],
-                u: r[2],
-                z: r[3],
+                p: r[3],
+                u: r[4],
+                z: r[5],
             }
         } else {
             Beyond::Material {
@@ -374,12 +510,13 @@ impl<const D: usize> Window<D> {
             entered: [last[7], last[8], last[9]],
             left: [last[10], last[11], last[12]],
         };
-        self.beyond = Beyond::from_row(&last[13..18]);
-        self.buffer = last[18].is_finite().then_some(Buffer {
-            pressure: last[18],
-            wave_speed: last[19],
-            cut_time: last[20],
-            cut_state: (last[21], last[22]),
+        self.beyond = Beyond::from_row(&last[13..BUFFER_COL]);
+        let buffer = &last[BUFFER_COL..];
+        self.buffer = buffer[0].is_finite().then_some(Buffer {
+            pressure: buffer[0],
+            wave_speed: buffer[1],
+            cut_time: buffer[2],
+            cut_state: (buffer[3], buffer[4]),
         });
         self.ids = ids;
         self.rows = rows;
@@ -778,7 +915,7 @@ impl<const D: usize> Window<D> {
         let reference = buffer.cut_state;
         // Only as far back as the deepest particle's delay (with a margin) is needed.
         let row = |r: usize| &self.rows[r * WINDOW_COLS..(r + 1) * WINDOW_COLS];
-        let sample = |r: usize| (row(r - 1)[0], row(r)[18], row(r)[2]);
+        let sample = |r: usize| (row(r - 1)[0], row(r)[BUFFER_COL], row(r)[2]);
         let horizon = state.t - 4.0 * self.reach / c;
         let mut start = self.rows.len() / WINDOW_COLS;
         while start > 1 && sample(start - 1).0 >= buffer.cut_time {
@@ -932,6 +1069,17 @@ pub fn everyone<const D: usize>(
     )
 }
 
+/// The rows of [`WINDOW_COLS`] an impact output (or checkpoint) of a window scene
+/// holds, read back from their named variables.
+pub fn read_rows(impact: &Path) -> Result<Vec<f64>, String> {
+    let [dims] = dimension_lengths(impact, ["dim"])?;
+    read_table(
+        impact,
+        "window_record",
+        &window_columns(dims).map(|c| c.name),
+    )
+}
+
 /// The window's outflows that disturb it, read back from its rows ([`WINDOW_COLS`]
 /// columns each): the time and piston position of every step in which material left
 /// through a mirror piston (a cut, or particles let through). Each sends a wave into
@@ -943,7 +1091,7 @@ pub fn everyone<const D: usize>(
 pub fn outflows(rows: &[f64]) -> Vec<(f64, f64)> {
     let rows: Vec<&[f64]> = rows.chunks_exact(WINDOW_COLS).collect();
     rows.windows(2)
-        .filter(|w| w[1][10] > w[0][10] && !w[1][18].is_finite())
+        .filter(|w| w[1][LEFT_MASS_COL] > w[0][LEFT_MASS_COL] && !w[1][BUFFER_COL].is_finite())
         .map(|w| (w[1][0], w[1][1]))
         .collect()
 }
@@ -1013,21 +1161,31 @@ pub fn over_everyone<const D: usize>(
 
 #[cfg(test)]
 mod tests {
-    use super::{WINDOW_COLS, outflows};
+    use super::{BUFFER_COL, LEFT_MASS_COL, WINDOW_COLS, outflows, window_columns};
 
     /// A window row at time t with the piston at x and `left` kg gone, no buffer.
     fn row(t: f64, x: f64, left: f64) -> Vec<f64> {
         let mut r = vec![0.0; WINDOW_COLS];
-        (r[0], r[1], r[10]) = (t, x, left);
-        (r[18], r[19], r[20]) = (f64::NAN, f64::NAN, f64::NAN);
+        (r[0], r[1], r[LEFT_MASS_COL]) = (t, x, left);
+        r[BUFFER_COL..BUFFER_COL + 3].fill(f64::NAN);
         r
     }
 
     /// The same row with a buffer held at 20 GPa behind the window.
     fn buffered(t: f64, x: f64, left: f64) -> Vec<f64> {
         let mut r = row(t, x, left);
-        (r[18], r[19], r[20]) = (20e9, 3000.0, 2.0);
+        r[BUFFER_COL..BUFFER_COL + 3].copy_from_slice(&[20e9, 3000.0, 2.0]);
         r
+    }
+
+    /// The named columns are where the row puts them.
+    #[test]
+    fn columns_name_the_row() {
+        let names = window_columns(3).map(|c| c.name);
+        assert_eq!(names[LEFT_MASS_COL], "mass_left");
+        assert_eq!(names[BUFFER_COL], "buffer_pressure");
+        assert_eq!(names[WINDOW_COLS - 1], "buffer_cut_velocity_x");
+        assert_eq!(window_columns(1)[7].units, "kg m-2");
     }
 
     #[test]

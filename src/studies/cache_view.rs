@@ -151,12 +151,20 @@ pub fn show(what: &str, pipeline: &Path, artifacts: &Path, json: bool) -> Result
         {
             attrs.insert("parameters".into(), object);
         }
+        // The file's scalar results as numbers (null where not measured).
+        let results: serde_json::Map<String, serde_json::Value> =
+            crate::io::netcdf_file::scalar_variables(&output)
+                .map_err(failed)?
+                .into_iter()
+                .map(|(name, v)| (name, serde_json::json!(v.is_finite().then_some(v))))
+                .collect();
         let doc = serde_json::json!({
             "stage": stage,
             "key": key.0,
             "output": output,
             "manifest": manifest_json(&manifest),
             "attributes": attrs,
+            "results": results,
         });
         out!("{}", serde_json::to_string_pretty(&doc).expect("json"));
     } else {
@@ -182,6 +190,16 @@ pub fn show(what: &str, pipeline: &Path, artifacts: &Path, json: bool) -> Result
             if k != "parameters" {
                 out!("{k}: {v}");
             }
+        }
+        for s in crate::io::netcdf_file::scalar_results(&output).map_err(failed)? {
+            let mut line = format!("{} = {}", s.name, s.value);
+            if s.units != "1" && !s.units.is_empty() {
+                line += &format!(" {}", s.units);
+            }
+            if let Some(c) = &s.comment {
+                line += &format!("  ({c})");
+            }
+            out!("{line}");
         }
         out!("parameters: {}", manifest.params);
     }

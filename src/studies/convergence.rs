@@ -339,6 +339,7 @@ pub fn write(lines: &[Line], along: &str, dir: &Path) -> Result<(), String> {
         ],
         &[],
         &columns,
+        &[],
     )
 }
 

@@ -8,7 +8,7 @@
 //! particle file for ParaView the same way, from the artifact alone.
 
 use super::convergence::Line;
-use super::sweep::Summary;
+use super::sweep::{Summary, thresholds_of};
 use crate::config::PipelineConfig;
 use crate::figures::{
     LineOptions, Map, Panel, Series, finite_range, line_panels, line_panels_with, maps,
@@ -685,18 +685,6 @@ fn line_groups(summary: &Summary) -> Vec<LineGroup> {
                 label: parts.join(", "),
                 rows,
             }
-        })
-        .collect()
-}
-
-/// The thresholds of the length columns "relaxation_length_D_<threshold>", in column
-/// order; the columns derived from them (`_is_lower_bound`, `_mean`, ...) are not ones.
-fn thresholds_of(columns: &[String]) -> Vec<String> {
-    columns
-        .iter()
-        .filter_map(|c| {
-            let t = c.strip_prefix("relaxation_length_D_")?;
-            t.parse::<f64>().is_ok().then(|| t.to_string())
         })
         .collect()
 }

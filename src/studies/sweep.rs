@@ -10,9 +10,15 @@ use crate::config::experiment::{Experiment, plain};
 use crate::engine::stage::Breakdown;
 use crate::engine::store::read_manifest;
 use crate::io::csv_table::{Cell, CsvTable};
-use crate::io::netcdf_file::{dimension_lengths, global_attributes};
+use crate::io::netcdf_file::{dimension_lengths, global_attributes, read_column, scalar_variables};
 use crate::io::results::{Column, write_results};
-use crate::io::schema::VarSpec;
+use crate::io::schema::{self, VarSpec};
+
+/// The stem of a summary's relaxation-length columns: `relaxation_length_D_<threshold>`
+/// (the reference snapshot's length, in D), then `_is_lower_bound`, `_mean`, `_sd` and
+/// `_snapshots` after the threshold. In summary.nc they are variables on (run,
+/// threshold).
+pub const LENGTH_COLUMN: &str = "relaxation_length_D_";
 use std::path::{Path, PathBuf};
 
 /// Analysis results every summary carries, as (attribute stem, units); each gives a
@@ -127,52 +133,59 @@ pub fn collect(exp: &Experiment, results: &[RunResult]) -> Result<Summary, Strin
             });
             continue;
         };
-        let attributes = global_attributes(&f.analysis)?;
+        let scalars = scalar_variables(&f.analysis)?;
         let number = |name: &str| {
-            attributes
+            scalars
                 .iter()
                 .find(|(n, _)| n == name)
-                .and_then(|(_, v)| v.parse().ok())
-                .unwrap_or(f64::NAN)
+                .map_or(f64::NAN, |(_, v)| *v)
         };
-        let mut names: Vec<String> = r
-            .config
-            .analysis
-            .thresholds
-            .iter()
-            .flat_map(|thr| {
-                [
-                    format!("relaxation_length_D_{thr}"),
-                    format!("relaxation_length_D_{thr}_is_lower_bound"),
-                ]
-            })
-            .collect();
+        let by_threshold = |name: &str| read_column(&f.analysis, name);
+        let lengths = [
+            ("", by_threshold(schema::REFERENCE_RELAXATION_LENGTH.name)?),
+            (
+                "_is_lower_bound",
+                by_threshold(schema::REFERENCE_RELAXATION_LENGTH_AT_LEAST.name)?,
+            ),
+            ("_mean", by_threshold(schema::RELAXATION_LENGTH_MEAN.name)?),
+            ("_sd", by_threshold(schema::RELAXATION_LENGTH_SD.name)?),
+            (
+                "_snapshots",
+                by_threshold(schema::RELAXATION_LENGTH_SNAPSHOTS.name)?,
+            ),
+        ];
+        let thresholds = &r.config.analysis.thresholds;
+        // The reference snapshot's lengths first, the snapshot means after the cost.
+        let length_columns = |suffixes: &[(&str, Vec<f64>)]| {
+            let mut out = vec![];
+            for (k, thr) in thresholds.iter().enumerate() {
+                for (suffix, values) in suffixes {
+                    let v = values.get(k).copied().unwrap_or(f64::NAN);
+                    out.push((format!("{LENGTH_COLUMN}{thr}{suffix}"), v));
+                }
+            }
+            out
+        };
+        let mut numbers: Vec<(String, f64)> = length_columns(&lengths[..2]);
         for (stem, _) in COMPARED {
             for side in ["simulated", "exact"] {
-                names.push(format!("{stem}_{side}"));
+                let name = format!("{stem}_{side}");
+                let v = number(&name);
+                numbers.push((name, v));
             }
         }
-        for name in [
-            "aspect_ratio_behind",
-            "reference_time",
-            "reference_after_reflection",
-        ] {
-            names.push(name.into());
+        numbers.push((
+            "aspect_ratio_behind".into(),
+            number("reference_aspect_ratio_behind"),
+        ));
+        for name in ["reference_time", "reference_after_reflection"] {
+            numbers.push((name.into(), number(name)));
         }
-        let mut numbers: Vec<(String, f64)> = names
-            .into_iter()
-            .map(|n| {
-                let v = number(&n);
-                (n, v)
-            })
-            .collect();
         numbers.extend(cost(&f.impact)?);
-        for (name, text) in &attributes {
-            if name != "key"
-                && !numbers.iter().any(|(n, _)| n == name)
-                && let Ok(v) = text.parse::<f64>()
-            {
-                numbers.push((name.clone(), v));
+        numbers.extend(length_columns(&lengths[2..]));
+        for (name, v) in &scalars {
+            if name != "reference_aspect_ratio_behind" && !numbers.iter().any(|(n, _)| n == name) {
+                numbers.push((name.clone(), *v));
             }
         }
         rows.push(Row {
@@ -310,14 +323,35 @@ impl Summary {
                 names.push((name.clone(), format!("swept parameter {name}"), values));
             }
         }
-        for c in self.columns() {
-            names.push((c.clone(), format!("analysis result {c}"), self.column(&c)));
+        let columns = self.columns();
+        let thresholds = thresholds_of(&columns);
+        for c in &columns {
+            if !is_length_column(c) {
+                names.push((c.clone(), format!("analysis result {c}"), self.column(c)));
+            }
         }
-        let columns: Vec<Column> = names
+        // The relaxation lengths on (run, threshold), one variable per kind.
+        let mut by_threshold: Vec<(String, String, Vec<f64>)> = vec![];
+        for (suffix, name, what) in LENGTH_KINDS {
+            let per_threshold: Vec<Vec<f64>> = thresholds
+                .iter()
+                .map(|t| self.column(&format!("{LENGTH_COLUMN}{t}{suffix}")))
+                .collect();
+            let data = (0..self.rows.len())
+                .flat_map(|r| per_threshold.iter().map(move |c| c[r]))
+                .collect();
+            by_threshold.push((name.to_string(), what.to_string(), data));
+        }
+        let threshold_values: Vec<f64> = thresholds.iter().filter_map(|t| t.parse().ok()).collect();
+        // NetCDF names are letters, digits and underscores: a swept parameter's path
+        // (impact.v0) becomes impact_v0, its long_name keeps the path.
+        let netcdf_names: Vec<String> = names.iter().map(|(n, _, _)| n.replace('.', "_")).collect();
+        let mut columns: Vec<Column> = names
             .iter()
-            .map(|(name, long_name, data)| Column {
+            .zip(&netcdf_names)
+            .map(|((name, long_name, data), netcdf_name)| Column {
                 spec: VarSpec {
-                    name,
+                    name: netcdf_name,
                     units: units_of(name),
                     long_name,
                 },
@@ -325,6 +359,22 @@ impl Summary {
                 data,
             })
             .collect();
+        if !thresholds.is_empty() {
+            columns.push(Column {
+                spec: schema::THRESHOLD,
+                dims: &["threshold"],
+                data: &threshold_values,
+            });
+            columns.extend(by_threshold.iter().map(|(name, long_name, data)| Column {
+                spec: VarSpec {
+                    name,
+                    units: "1",
+                    long_name,
+                },
+                dims: &["run", "threshold"],
+                data,
+            }));
+        }
         let experiment = experiment.display().to_string();
         let failures = self.failures().join("; ");
         let mut attributes = vec![
@@ -336,12 +386,60 @@ impl Summary {
         }
         write_results(
             &dir.join("summary.nc"),
-            &[("run", self.rows.len())],
+            &[("run", self.rows.len()), ("threshold", thresholds.len())],
             &attributes,
             &[],
             &columns,
+            &[],
         )
     }
+}
+
+/// The relaxation-length columns after the threshold, and the summary.nc variable
+/// (on run, threshold) each becomes: (suffix, name, long_name).
+const LENGTH_KINDS: [(&str, &str, &str); 5] = [
+    (
+        "",
+        "reference_relaxation_length",
+        "relaxation length at the reference snapshot over the sphere diameter (L/D)",
+    ),
+    (
+        "_is_lower_bound",
+        "reference_relaxation_length_is_lower_bound",
+        "1 where the reference snapshot's relaxation length is only a lower bound",
+    ),
+    (
+        "_mean",
+        "relaxation_length_mean",
+        "mean relaxation length over the clean snapshots that see the whole zone, over the sphere diameter (L/D)",
+    ),
+    (
+        "_sd",
+        "relaxation_length_sd",
+        "standard deviation of those lengths over the sphere diameter",
+    ),
+    (
+        "_snapshots",
+        "relaxation_length_snapshots",
+        "number of clean snapshots that see the whole zone",
+    ),
+];
+
+/// Whether `name` is one of the relaxation-length columns (`LENGTH_COLUMN`...).
+fn is_length_column(name: &str) -> bool {
+    name.starts_with(LENGTH_COLUMN)
+}
+
+/// The thresholds of the length columns "relaxation_length_D_<threshold>", in column
+/// order, as written; the columns derived from them (`_mean`, ...) are not ones.
+pub fn thresholds_of(columns: &[String]) -> Vec<String> {
+    columns
+        .iter()
+        .filter_map(|c| {
+            let t = c.strip_prefix(LENGTH_COLUMN)?;
+            t.parse::<f64>().is_ok().then(|| t.to_string())
+        })
+        .collect()
 }
 
 /// CF units of a summary column.

@@ -30,6 +30,8 @@ pub struct SnapshotResult {
     /// How whole the inclusions are behind and ahead of the front (more than D / 2
     /// from it), from the metal particles there.
     pub integrity: [Integrity; 2],
+    /// Why a snapshot of a suspension measures no zone, in words for the report.
+    pub no_zone: Option<&'static str>,
 }
 
 impl SnapshotResult {
@@ -45,6 +47,7 @@ impl SnapshotResult {
             shape_behind: f64::NAN,
             shape_ahead: f64::NAN,
             integrity: [Integrity::none(), Integrity::none()],
+            no_zone: None,
         }
     }
 
@@ -77,6 +80,39 @@ pub struct Comparison {
 }
 
 impl Comparison {
+    /// The CF units of its SI values, from what its name says it is.
+    pub fn units(&self) -> &'static str {
+        let n = self.name;
+        if n.contains("fraction") {
+            "1"
+        } else if n.contains("pressure") {
+            "Pa"
+        } else if n.contains("density") {
+            "kg m-3"
+        } else if n.contains("speed") || n.contains("velocity") {
+            "m s-1"
+        } else if n.contains("position") {
+            "m"
+        } else {
+            "1"
+        }
+    }
+
+    /// What it is in words, for a long_name: the label without its printed unit, or
+    /// the name where the label only continues the row above it.
+    pub fn description(&self) -> String {
+        let label = self.label.trim();
+        let label = match label.rfind(" (") {
+            Some(k) if label.ends_with(')') => &label[..k],
+            _ => label,
+        };
+        if self.label.starts_with(' ') {
+            format!("{} ({label})", self.name.replace('_', " "))
+        } else {
+            label.to_string()
+        }
+    }
+
     /// (simulated - exact) / |exact|.
     pub fn relative_difference(&self) -> f64 {
         (self.simulated - self.exact) / self.exact.abs()
@@ -160,7 +196,7 @@ pub struct Findings {
     /// over the window the fluid plateau is measured in).
     pub extra: Vec<(&'static str, f64)>,
     /// Why a comparison has no simulated value, by its name: the report prints the
-    /// reason in its row, the output as the text attribute `<name>_not_measured`.
+    /// reason in its row, the output as the `comment` of its `<name>_simulated` variable.
     pub unmeasured: Vec<(&'static str, String)>,
 }
 

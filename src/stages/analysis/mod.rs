@@ -95,7 +95,7 @@ impl AnalysisStage {
                 };
                 // The window's outflows, each a wave sent in from behind.
                 let outflows = if c.geometry.is_window() {
-                    window::outflows(&read_column(impact, schema::WINDOW.name)?)
+                    window::outflows(&window::read_rows(impact)?)
                 } else {
                     vec![]
                 };
@@ -127,7 +127,8 @@ impl Stage for AnalysisStage {
         // 10: interior gold share and the resolution-limited flag.
         // 11: a window's zones and plateaus end where its outflows' waves can be.
         // 12: a shock speed only over 3 D of suspension; why a value is not measured.
-        12
+        // 13: CF layout: results as variables, a time coordinate.
+        13
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");

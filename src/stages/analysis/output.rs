@@ -5,12 +5,60 @@ use super::findings::{Findings, SnapshotResult};
 use super::integrity::Integrity;
 use super::zones::ZoneSpread;
 use crate::engine::stage::{Stage, StageContext};
-use crate::io::results::{Column, write_results};
-use crate::io::schema;
+use crate::io::results::{Column, Scalar, write_results};
+use crate::io::schema::{self, VarSpec};
 use crate::stages::{as_pairs, output_attributes};
 
+/// Units and long_name of a scalar result that is not a comparison.
+fn describe(name: &str) -> (&'static str, String) {
+    let long_name = match name {
+        "contact_time" => "time the wall shock reaches the suspension, from the Hugoniots",
+        "right_wall_time" => "time the transmitted shock reaches the far wall, from the Hugoniots",
+        "right_wall_reached_time" => {
+            "time a wave from the far wall may first reach the measured region"
+        }
+        "fluid_pressure_oscillation" => {
+            "rms oscillation of the fluid pressure behind the wall shock over its mean"
+        }
+        "reference_time" => "time of the reference snapshot the plateaus are read in",
+        "reference_after_reflection" => {
+            "1 where a reflected wave may have reached the reference snapshot's zone"
+        }
+        "reference_aspect_ratio_behind" => {
+            "mean aspect ratio of the inclusions behind the front at the reference snapshot"
+        }
+        "reference_aspect_ratio_ahead" => {
+            "mean aspect ratio of the inclusions ahead of the front at the reference snapshot"
+        }
+        "reference_resolution_limited" => {
+            "1 where the reference snapshot's relaxation lengths are resolution-limited"
+        }
+        "l1_error_density" => "L1 error of the density against the exact solution",
+        "l1_error_velocity" => "L1 error of the x velocity against the exact solution",
+        "l1_error_pressure" => "L1 error of the pressure against the exact solution",
+        other => return ("1", other.replace('_', " ")),
+    };
+    let units = match name {
+        n if n.ends_with("_time") => "s",
+        "l1_error_density" => "kg m-3",
+        "l1_error_velocity" => "m s-1",
+        "l1_error_pressure" => "Pa",
+        _ => "1",
+    };
+    (units, long_name.to_string())
+}
+
+/// The CF units of a length given in sphere diameters: the diameter in metres
+/// ("1e-6 m"), which UDUNITS reads as a scaled metre.
+pub fn diameter_units(diameter: f64) -> String {
+    format!("{diameter:e} m")
+}
+
 impl AnalysisStage {
-    /// Write the findings `f` (and the zones' `spreads`) as the stage's NetCDF output.
+    /// Write the findings `f` (and the zones' `spreads`) as the stage's NetCDF output:
+    /// every result a variable with units and long_name (scalars 0-d, the reference
+    /// snapshot's lengths and the snapshot means on `threshold`), text as global
+    /// attributes.
     pub(super) fn write(
         &self,
         ctx: &StageContext,
@@ -19,60 +67,69 @@ impl AnalysisStage {
     ) -> Result<(), String> {
         let thresholds = &self.params.thresholds;
         let (n, m) = (f.snapshots.len(), thresholds.len());
-        let mut numbers: Vec<(String, f64)> = vec![];
+        let mut scalars: Vec<Scalar> = vec![];
+        let mut scalar = |name: String, units: &str, long_name: String, value: f64| {
+            scalars.push(Scalar {
+                name,
+                units: units.into(),
+                long_name,
+                value,
+                comment: None,
+            });
+        };
         for c in &f.comparisons {
-            numbers.push((format!("{}_simulated", c.name), c.simulated));
-            numbers.push((format!("{}_exact", c.name), c.exact));
-            numbers.push((
+            let what = c.description();
+            scalar(
+                format!("{}_simulated", c.name),
+                c.units(),
+                format!("{what}, simulated"),
+                c.simulated,
+            );
+            scalar(
+                format!("{}_exact", c.name),
+                c.units(),
+                format!("{what}, analytic"),
+                c.exact,
+            );
+            scalar(
                 format!("{}_relative_difference", c.name),
+                "1",
+                format!("{what}, (simulated - analytic) / |analytic|"),
                 c.relative_difference(),
-            ));
+            );
         }
+        let mut plain = |name: &str, value: f64| {
+            let (units, long_name) = describe(name);
+            scalar(name.to_string(), units, long_name, value);
+        };
         for (name, t) in f.events.iter().chain(&f.extra) {
-            numbers.push((name.to_string(), *t));
+            plain(name, *t);
         }
-        if let Some(k) = f.reference {
-            let s = &f.snapshots[k];
-            numbers.push(("reference_time".into(), s.t));
-            numbers.push((
-                "reference_after_reflection".into(),
-                s.reflected as u8 as f64,
-            ));
+        let reference = f.reference.map(|k| &f.snapshots[k]);
+        if let Some(s) = reference {
+            plain("reference_time", s.t);
+            plain("reference_after_reflection", s.reflected as u8 as f64);
             if f.inclusions {
-                for ((thr, l), at_least) in thresholds.iter().zip(&s.lengths).zip(&s.at_least) {
-                    numbers.push((format!("relaxation_length_D_{thr}"), *l));
-                    numbers.push((
-                        format!("relaxation_length_D_{thr}_is_lower_bound"),
-                        *at_least as u8 as f64,
-                    ));
-                }
-                numbers.push(("aspect_ratio_behind".into(), s.shape_behind));
-                numbers.push(("aspect_ratio_ahead".into(), s.shape_ahead));
-                numbers.push((
-                    "reference_resolution_limited".into(),
+                plain("reference_aspect_ratio_behind", s.shape_behind);
+                plain("reference_aspect_ratio_ahead", s.shape_ahead);
+                plain(
+                    "reference_resolution_limited",
                     s.resolution_limited() as u8 as f64,
-                ));
+                );
             }
         }
-        for (thr, z) in thresholds.iter().zip(spreads) {
-            numbers.push((format!("relaxation_length_D_{thr}_mean"), z.mean));
-            numbers.push((format!("relaxation_length_D_{thr}_sd"), z.sd));
-            numbers.push((
-                format!("relaxation_length_D_{thr}_snapshots"),
-                z.count as f64,
-            ));
-        }
         if let Some(e) = &f.errors {
-            numbers.push(("l1_error_density".into(), e.density));
-            numbers.push(("l1_error_velocity".into(), e.velocity));
-            numbers.push(("l1_error_pressure".into(), e.pressure));
+            plain("l1_error_density", e.density);
+            plain("l1_error_velocity", e.velocity);
+            plain("l1_error_pressure", e.pressure);
         }
-        let mut attrs = output_attributes(self.name(), ctx.key, &self.params, &f.notes)?;
-        attrs.extend(
-            f.unmeasured
-                .iter()
-                .map(|(name, why)| (format!("{name}_not_measured"), why.clone())),
-        );
+        for (name, why) in &f.unmeasured {
+            let var = format!("{name}_simulated");
+            if let Some(s) = scalars.iter_mut().find(|s| s.name == var) {
+                s.comment = Some(format!("not measured: {why}"));
+            }
+        }
+        let attrs = output_attributes(self.name(), ctx.key, &self.params, &f.notes)?;
         let per = |get: &dyn Fn(&SnapshotResult) -> f64| {
             f.snapshots.iter().map(get).collect::<Vec<f64>>()
         };
@@ -111,86 +168,141 @@ impl AnalysisStage {
         let series_times: Vec<f64> = f.trajectory.iter().map(|p| p.0).collect();
         let series_front: Vec<f64> = f.trajectory.iter().map(|p| p.1).collect();
         let series_exact: Vec<f64> = f.trajectory.iter().map(|p| p.2).collect();
-        let one = ["snapshot"];
-        let two = ["snapshot", "threshold"];
+        // Lengths are in sphere diameters: their unit is the diameter, in metres.
+        let diameter = diameter_units(self.config.geometry.diameter);
+        let in_diameters = |spec: VarSpec<'static>| VarSpec {
+            units: &diameter,
+            ..spec
+        };
+        // The reference snapshot's lengths and the means over the clean snapshots, on
+        // `threshold` (NaN without a reference snapshot or inclusions).
+        let nan = vec![f64::NAN; m];
+        let (ref_lengths, ref_at_least) = match reference {
+            Some(s) if f.inclusions => (
+                s.lengths.clone(),
+                s.at_least.iter().map(|&b| b as u8 as f64).collect(),
+            ),
+            _ => (nan.clone(), nan.clone()),
+        };
+        let spread = |get: fn(&ZoneSpread) -> f64| -> Vec<f64> {
+            if spreads.is_empty() {
+                nan.clone()
+            } else {
+                spreads.iter().map(get).collect()
+            }
+        };
+        let (means, sds, counts) = (
+            spread(|z| z.mean),
+            spread(|z| z.sd),
+            spread(|z| z.count as f64),
+        );
+        let time = [schema::SNAPSHOT_DIM];
+        let two = [schema::SNAPSHOT_DIM, "threshold"];
+        let by_threshold = ["threshold"];
+        let series = [schema::SERIES_DIM];
+        let mut columns = vec![
+            Column {
+                spec: schema::SNAPSHOT_TIME,
+                dims: &time,
+                data: &times,
+            },
+            Column {
+                spec: schema::THRESHOLD,
+                dims: &by_threshold,
+                data: thresholds,
+            },
+            Column {
+                spec: schema::FRONT_POSITION,
+                dims: &time,
+                data: &front,
+            },
+            Column {
+                spec: schema::FRONT_POSITION_EXACT,
+                dims: &time,
+                data: exact,
+            },
+            Column {
+                spec: in_diameters(schema::RELAXATION_LENGTH),
+                dims: &two,
+                data: &lengths,
+            },
+            Column {
+                spec: schema::RELAXATION_LENGTH_AT_LEAST,
+                dims: &two,
+                data: &at_least,
+            },
+            Column {
+                spec: in_diameters(schema::REFERENCE_RELAXATION_LENGTH),
+                dims: &by_threshold,
+                data: &ref_lengths,
+            },
+            Column {
+                spec: schema::REFERENCE_RELAXATION_LENGTH_AT_LEAST,
+                dims: &by_threshold,
+                data: &ref_at_least,
+            },
+            Column {
+                spec: in_diameters(schema::RELAXATION_LENGTH_MEAN),
+                dims: &by_threshold,
+                data: &means,
+            },
+            Column {
+                spec: in_diameters(schema::RELAXATION_LENGTH_SD),
+                dims: &by_threshold,
+                data: &sds,
+            },
+            Column {
+                spec: schema::RELAXATION_LENGTH_SNAPSHOTS,
+                dims: &by_threshold,
+                data: &counts,
+            },
+            Column {
+                spec: schema::SERIES_TIME,
+                dims: &series,
+                data: &series_times,
+            },
+            Column {
+                spec: schema::SERIES_FRONT,
+                dims: &series,
+                data: &series_front,
+            },
+            Column {
+                spec: schema::SERIES_FRONT_EXACT,
+                dims: &series,
+                data: &series_exact,
+            },
+            Column {
+                spec: schema::AFTER_REFLECTION,
+                dims: &time,
+                data: &flag,
+            },
+            Column {
+                spec: schema::ASPECT_RATIO_BEHIND,
+                dims: &time,
+                data: &behind,
+            },
+            Column {
+                spec: schema::ASPECT_RATIO_AHEAD,
+                dims: &time,
+                data: &ahead,
+            },
+        ];
+        columns.extend(integrity.iter().map(|(spec, data)| Column {
+            spec: *spec,
+            dims: &time,
+            data,
+        }));
         write_results(
             &ctx.output_path(self),
             &[
-                ("snapshot", n),
+                (schema::SNAPSHOT_DIM, n),
                 ("threshold", m),
-                ("series", series_times.len()),
+                (schema::SERIES_DIM, series_times.len()),
             ],
             &as_pairs(&attrs),
-            &numbers,
-            &[
-                Column {
-                    spec: schema::SNAPSHOT_TIME,
-                    dims: &one,
-                    data: &times,
-                },
-                Column {
-                    spec: schema::THRESHOLD,
-                    dims: &["threshold"],
-                    data: thresholds,
-                },
-                Column {
-                    spec: schema::FRONT_POSITION,
-                    dims: &one,
-                    data: &front,
-                },
-                Column {
-                    spec: schema::FRONT_POSITION_EXACT,
-                    dims: &one,
-                    data: exact,
-                },
-                Column {
-                    spec: schema::RELAXATION_LENGTH,
-                    dims: &two,
-                    data: &lengths,
-                },
-                Column {
-                    spec: schema::RELAXATION_LENGTH_AT_LEAST,
-                    dims: &two,
-                    data: &at_least,
-                },
-                Column {
-                    spec: schema::SERIES_TIME,
-                    dims: &["series"],
-                    data: &series_times,
-                },
-                Column {
-                    spec: schema::SERIES_FRONT,
-                    dims: &["series"],
-                    data: &series_front,
-                },
-                Column {
-                    spec: schema::SERIES_FRONT_EXACT,
-                    dims: &["series"],
-                    data: &series_exact,
-                },
-                Column {
-                    spec: schema::AFTER_REFLECTION,
-                    dims: &one,
-                    data: &flag,
-                },
-                Column {
-                    spec: schema::ASPECT_RATIO_BEHIND,
-                    dims: &one,
-                    data: &behind,
-                },
-                Column {
-                    spec: schema::ASPECT_RATIO_AHEAD,
-                    dims: &one,
-                    data: &ahead,
-                },
-            ]
-            .into_iter()
-            .chain(integrity.iter().map(|(spec, data)| Column {
-                spec: *spec,
-                dims: &one,
-                data,
-            }))
-            .collect::<Vec<_>>(),
+            &scalars,
+            &columns,
+            &[],
         )
     }
 }
@@ -270,12 +382,17 @@ pub fn report(f: &Findings, thresholds: &[f64], spreads: &[ZoneSpread]) {
                 .collect();
             let [b, a] = &s.integrity;
             if s.lengths.iter().all(|l| l.is_nan()) {
-                // No zone yet: only the unshocked inclusions to describe.
+                // No zone: only the inclusions ahead of the front to describe.
                 line += &format!(
-                    ", no zone yet (the front is not in the suspension); ahead: aspect \
+                    ", no zone ({}); ahead: aspect \
                      {:.3}, metal share of metal neighbours {:.2}, isolated {:.2}, fragments \
                      an inclusion {:.2}, interior {:.2}",
-                    s.shape_ahead, a.metal_share, a.isolated, a.fragments, a.interior
+                    s.no_zone.unwrap_or("none measured"),
+                    s.shape_ahead,
+                    a.metal_share,
+                    a.isolated,
+                    a.fragments,
+                    a.interior
                 );
                 if s.reflected {
                     line += " [after reflection]";

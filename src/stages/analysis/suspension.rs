@@ -388,6 +388,8 @@ impl<'a> Scene<'a> {
                 shape_behind,
                 shape_ahead,
                 integrity: integrity_around(&state, &owner, front, d, spacing, &domain)?,
+                no_zone: (!self.slab && zones.iter().all(|z| z.length.is_nan()))
+                    .then(|| self.no_zone(t, front)),
             };
             // Every result of a snapshot is measured between the contact (or a window's
             // rear disturbance) and the front: the zone behind the front, and behind it
@@ -402,6 +404,20 @@ impl<'a> Scene<'a> {
             snapshots.push(result);
         }
         Ok(snapshots)
+    }
+
+    /// Why a snapshot at time `t` with its front at `front` measures no zone, where
+    /// [`Self::zones`] finds none.
+    fn no_zone(&self, t: f64, front: f64) -> &'static str {
+        if t <= self.waves.contact_time {
+            "the front is not in the suspension"
+        } else if !front.is_finite() {
+            "no front found"
+        } else if self.rear_disturbance(t) + self.margin >= front {
+            "the waves of the window's outflows have reached the front"
+        } else {
+            "no averaging bin lies yet between the contact and the front"
+        }
     }
 
     /// Snapshot `k`'s relaxation length for each threshold, in D, looking behind the

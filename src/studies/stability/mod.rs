@@ -14,7 +14,7 @@
 use crate::config::PipelineConfig;
 use crate::config::experiment::{Experiment, Stability, plain};
 use crate::engine::stage::Breakdown;
-use crate::io::netcdf_file::global_attributes;
+use crate::io::netcdf_file::read_number;
 use crate::stages::exact::{slab::SlabExact, waves::Waves};
 use crate::stages::scene;
 use std::path::{Path, PathBuf};
@@ -130,12 +130,7 @@ impl Outcome {
 
     /// The completed outcome of a run from its analysis output.
     pub fn from_analysis(analysis: &Path, limit: f64) -> Result<Self, String> {
-        let a = global_attributes(analysis)?;
-        let oscillation = a
-            .iter()
-            .find(|(n, _)| n == "fluid_pressure_oscillation")
-            .and_then(|(_, v)| v.parse().ok())
-            .unwrap_or(f64::NAN);
+        let oscillation = read_number(analysis, "fluid_pressure_oscillation").unwrap_or(f64::NAN);
         Ok(Self::completed(oscillation, limit))
     }
 }

@@ -199,5 +199,6 @@ pub fn write(
         ],
         &[],
         &columns,
+        &[],
     )
 }
