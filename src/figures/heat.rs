@@ -4,6 +4,7 @@ use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::{
@@ -27,6 +28,20 @@ pub struct Map {
     /// A logarithmic colour scale (cells <= 0 grey), for a quantity whose interesting
     /// changes are small beside its range: density across water and gold.
     pub log_colour: bool,
+    /// Lines drawn over the map (an x-t diagram's front and first reflection), each
+    /// with a legend entry; a line leaves the map where its points leave its extent.
+    pub curves: Vec<Curve>,
+}
+
+/// A labelled line over a map, in the map's units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    /// Legend text.
+    pub label: String,
+    /// The points (x, y); NaN breaks the line.
+    pub points: Vec<(f64, f64)>,
+    /// Its colour (r, g, b), one that stands out on viridis (white, red).
+    pub colour: (u8, u8, u8),
 }
 
 /// Writes `stem.png` and `stem.svg`: `maps` stacked top to bottom, all with the axis
@@ -227,6 +242,7 @@ fn crop(map: &Map, columns: std::ops::Range<usize>) -> Map {
             .collect(),
         colour_label: map.colour_label.clone(),
         log_colour: map.log_colour,
+        curves: map.curves.clone(),
     }
 }
 
@@ -291,7 +307,7 @@ impl MapFigure<'_> {
             .margin_bottom(6)
             .x_label_area_size(58)
             .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(x_range, y_range)
+            .build_cartesian_2d(x_range.clone(), y_range.clone())
             .map_err(text)?;
         chart
             .configure_mesh()
@@ -321,6 +337,7 @@ impl MapFigure<'_> {
             }
         }
         chart.draw_series(cells).map_err(text)?;
+        draw_curves(&mut chart, &map.curves, (&x_range, &y_range))?;
 
         let bar_ticks = Ticks::new(&(lo..hi), log);
         let bar_tick = |v: &f64| bar_ticks.label(*v);
@@ -350,6 +367,90 @@ impl MapFigure<'_> {
             bar.draw(&bar_area, lo..hi, 11)
         }
     }
+}
+
+/// `curves` over a map's `chart`, each cut into the runs of its points that lie within
+/// the map's extent `ranges` (plotters would draw the rest over the axes), with a legend
+/// in the upper left corner, light on dark.
+fn draw_curves<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    curves: &[Curve],
+    (x, y): (&std::ops::Range<f64>, &std::ops::Range<f64>),
+) -> Result<(), String> {
+    if curves.is_empty() {
+        return Ok(());
+    }
+    for curve in curves {
+        let (r, g, b) = curve.colour;
+        let style = RGBColor(r, g, b).stroke_width(2);
+        let runs = clipped_runs(&curve.points, (x, y));
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+            .map_err(text)?
+            .label(curve.label.as_str())
+            .legend(move |(lx, ly)| PathElement::new(vec![(lx, ly), (lx + 24, ly)], style));
+        for run in runs {
+            chart
+                .draw_series(LineSeries::new(run, style))
+                .map_err(text)?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .margin(8)
+        // Dark, so that a white line's swatch shows.
+        .label_font((FONT, 14).into_font().color(&WHITE))
+        .background_style(RGBColor(50, 50, 50).mix(0.8))
+        .border_style(WHITE.mix(0.6))
+        .draw()
+        .map_err(text)
+}
+
+/// The polyline through `points` cut to the rectangle `x` by `y`: each segment clipped
+/// (Liang-Barsky), consecutive clipped segments joined into runs; NaN points break it.
+fn clipped_runs(
+    points: &[(f64, f64)],
+    (x, y): (&std::ops::Range<f64>, &std::ops::Range<f64>),
+) -> Vec<Vec<(f64, f64)>> {
+    let clip = |(x0, y0): (f64, f64), (x1, y1): (f64, f64)| {
+        let (dx, dy) = (x1 - x0, y1 - y0);
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for (p, q) in [
+            (-dx, x0 - x.start),
+            (dx, x.end - x0),
+            (-dy, y0 - y.start),
+            (dy, y.end - y0),
+        ] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return None;
+                }
+            } else if p < 0.0 {
+                lo = lo.max(q / p);
+            } else {
+                hi = hi.min(q / p);
+            }
+        }
+        (lo <= hi).then_some(((x0 + lo * dx, y0 + lo * dy), (x0 + hi * dx, y0 + hi * dy)))
+    };
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![];
+    let mut open = false;
+    for pair in points.windows(2) {
+        let finite = pair.iter().all(|p| p.0.is_finite() && p.1.is_finite());
+        match finite.then(|| clip(pair[0], pair[1])).flatten() {
+            Some((a, b)) => {
+                match runs.last_mut() {
+                    Some(run) if open && run.last() == Some(&a) => run.push(b),
+                    _ => runs.push(vec![a, b]),
+                }
+                // The run goes on only where the segment ended inside, unclipped.
+                open = b == pair[1];
+            }
+            None => open = false,
+        }
+    }
+    runs
 }
 
 /// A map's colour bar: its description, tick labels and colour cells.
@@ -457,4 +558,29 @@ fn edges(centres: &[f64]) -> Vec<f64> {
     e.extend(centres.windows(2).map(|w| 0.5 * (w[0] + w[1])));
     e.push(centres[n - 1] + 0.5 * (centres[n - 1] - centres[n - 2]));
     e
+}
+
+#[cfg(test)]
+mod tests {
+    use super::clipped_runs;
+
+    /// A line crossing the box is cut at its edges, one leaving and re-entering is two
+    /// runs, one wholly outside is none, and NaN breaks it.
+    #[test]
+    fn curves_are_clipped_to_the_map() {
+        let (x, y) = (0.0..10.0, 0.0..10.0);
+        let across = clipped_runs(&[(-5.0, 5.0), (15.0, 5.0)], (&x, &y));
+        assert_eq!(across, vec![vec![(0.0, 5.0), (10.0, 5.0)]]);
+        let inside = clipped_runs(&[(1.0, 1.0), (2.0, 2.0), (3.0, 1.0)], (&x, &y));
+        assert_eq!(inside, vec![vec![(1.0, 1.0), (2.0, 2.0), (3.0, 1.0)]]);
+        let out_and_back = clipped_runs(&[(5.0, 5.0), (5.0, 15.0), (6.0, 5.0)], (&x, &y));
+        assert_eq!(out_and_back.len(), 2, "{out_and_back:?}");
+        assert_eq!(out_and_back[0], vec![(5.0, 5.0), (5.0, 10.0)]);
+        assert!(clipped_runs(&[(-5.0, -5.0), (-1.0, 20.0)], (&x, &y)).is_empty());
+        let broken = clipped_runs(
+            &[(1.0, 1.0), (f64::NAN, 2.0), (3.0, 3.0), (4.0, 4.0)],
+            (&x, &y),
+        );
+        assert_eq!(broken, vec![vec![(3.0, 3.0), (4.0, 4.0)]]);
+    }
 }

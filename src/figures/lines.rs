@@ -47,6 +47,9 @@ pub struct LineOptions {
     pub log_x: bool,
     /// A dot on every point, for sweeps with few points.
     pub markers: bool,
+    /// The x values are categories (a seed), not a quantity: each distinct value gets
+    /// one evenly spaced, labelled place, and points are dots, not joined by lines.
+    pub categorical: bool,
 }
 
 /// Series colours in order (matplotlib's "tab10"), repeated past ten series.
@@ -104,13 +107,62 @@ pub fn line_panels_with(
             }
         }
     }
+    if options.categorical {
+        let (places, categories) = categorical(panels);
+        let figure = LineFigure {
+            title,
+            x_label,
+            panels: &places,
+            options: LineOptions {
+                log_x: false,
+                markers: true,
+                ..options
+            },
+            categories: Some(categories),
+        };
+        return super::write_both(stem, &figure);
+    }
     let figure = LineFigure {
         title,
         x_label,
         panels,
         options,
+        categories: None,
     };
     super::write_both(stem, &figure)
+}
+
+/// `panels` with every x replaced by its place among the distinct finite x values
+/// (0, 1, ...), and those values in order.
+fn categorical(panels: &[Panel]) -> (Vec<Panel>, Vec<f64>) {
+    let mut values: Vec<f64> = panels
+        .iter()
+        .flat_map(|p| p.series.iter().flat_map(|s| s.x.iter().copied()))
+        .filter(|x| x.is_finite())
+        .collect();
+    values.sort_by(f64::total_cmp);
+    values.dedup();
+    let place = |x: f64| {
+        values
+            .iter()
+            .position(|&v| v == x)
+            .map_or(f64::NAN, |k| k as f64)
+    };
+    let panels = panels
+        .iter()
+        .map(|p| Panel {
+            series: p
+                .series
+                .iter()
+                .map(|s| Series {
+                    x: s.x.iter().map(|&x| place(x)).collect(),
+                    ..s.clone()
+                })
+                .collect(),
+            ..p.clone()
+        })
+        .collect();
+    (panels, values)
 }
 
 /// Everything [`line_panels_with`] draws.
@@ -119,6 +171,8 @@ struct LineFigure<'a> {
     x_label: &'a str,
     panels: &'a [Panel],
     options: LineOptions,
+    /// For a categorical x axis, the value at each place 0, 1, ...
+    categories: Option<Vec<f64>>,
 }
 
 impl Figure for LineFigure<'_> {
@@ -144,7 +198,10 @@ impl Figure for LineFigure<'_> {
             })
         });
         // Markers at the ends would sit on the frame: pad the axis then.
-        let x = axis_range(all_x, log_x, self.options.markers && !log_x);
+        let x = match &self.categories {
+            Some(c) => -0.5..(c.len().max(1) as f64 - 0.5),
+            None => axis_range(all_x, log_x, self.options.markers && !log_x),
+        };
         for (i, (panel, part)) in self.panels.iter().zip(&parts).enumerate() {
             let x_label = (i + 1 == self.panels.len()).then_some(self.x_label);
             let all_y = panel.series.iter().flat_map(|s| s.y.iter().copied());
@@ -154,6 +211,7 @@ impl Figure for LineFigure<'_> {
                 x_label,
                 options: self.options,
                 ranges: (x.clone(), y.clone()),
+                categories: self.categories.as_deref(),
             };
             match (log_x, panel.log_y) {
                 (false, false) => draw.on(part, x.clone(), y),
@@ -196,6 +254,8 @@ struct PanelDraw<'a> {
     /// The x and y axis ranges, in data units (the tick labels' formats and the
     /// legend's corner follow from them).
     ranges: (Range<f64>, Range<f64>),
+    /// A categorical x axis' values, by place.
+    categories: Option<&'a [f64]>,
 }
 
 impl PanelDraw<'_> {
@@ -221,7 +281,18 @@ impl PanelDraw<'_> {
             Ticks::new(&self.ranges.0, log_x),
             Ticks::new(&self.ranges.1, log_y),
         );
-        let x_tick = |v: &f64| ticks.0.label(*v);
+        // A categorical axis labels each place with its value, and nothing between.
+        let x_tick = |v: &f64| match self.categories {
+            Some(c) => {
+                let k = v.round();
+                if (v - k).abs() < 1e-9 && k >= 0.0 && (k as usize) < c.len() {
+                    format!("{}", c[k as usize])
+                } else {
+                    String::new()
+                }
+            }
+            None => ticks.0.label(*v),
+        };
         let y_tick = |v: &f64| ticks.1.label(*v);
         let desc_size =
             desc_size_to_fit(&self.panel.y_label, chart.plotting_area().dim_in_pixel().1);
@@ -249,6 +320,12 @@ impl PanelDraw<'_> {
                 series.label.clone()
             };
             let dot = if self.options.markers { 4 } else { 0 };
+            // Categories' dots are not joined, so their legend has no line either.
+            let swatch = if self.categories.is_none() {
+                vec![(0, 0), (24, 0)]
+            } else {
+                vec![]
+            };
             // An empty series carries the legend entry; the runs are drawn without one.
             chart
                 .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
@@ -256,11 +333,11 @@ impl PanelDraw<'_> {
                 .label(label)
                 .legend(move |(x, y)| {
                     EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (24, 0)], line)
+                        + PathElement::new(swatch.clone(), line)
                         + Circle::new((12, 0), dot, colour.filled())
                 });
             for run in &runs {
-                if run.len() > 1 {
+                if run.len() > 1 && self.categories.is_none() {
                     chart
                         .draw_series(LineSeries::new(run.iter().copied(), line))
                         .map_err(text)?;

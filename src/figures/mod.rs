@@ -5,7 +5,8 @@
 //!   binary and registered with plotters before anything is drawn, so a figure comes
 //!   out the same on every machine, with or without system fonts or fontconfig;
 //! - every figure is written twice from one stem: `stem.png` for a quick look and
-//!   `stem.svg` for papers;
+//!   `stem.svg` for papers; the SVG carries the same font, embedded as a data URL
+//!   (about 480 kB), so a viewer or a slide program draws its text as the PNG has it;
 //! - data go in as plain vectors, independent of the rest of the crate; bad values never
 //!   panic: NaN (and, on log axes, values <= 0) break a line or paint a cell grey, and an
 //!   all-NaN or empty series or map is drawn as "(no data)" in the legend or caption.
@@ -29,7 +30,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-pub use heat::{Map, maps, maps_equal_aspect};
+pub use heat::{Curve, Map, maps, maps_equal_aspect};
 pub use lines::{LineOptions, Panel, Series, line_panels, line_panels_with};
 pub use outcomes::{Category, OutcomePanel, outcome_maps};
 
@@ -43,6 +44,28 @@ const TITLE_HEIGHT: u32 = 44;
 const Y_LABEL_AREA: u32 = 85;
 /// Font family name the bundled font is registered under (plotters' default family).
 const FONT: &str = "sans-serif";
+
+/// The family the SVGs name the embedded font by (with the generic family behind it).
+const SVG_FONT: &str = "mesoshock-ubuntu-light";
+
+/// `svg` (as plotters writes it) with the bundled font embedded in an `@font-face`
+/// rule and its text set in it, so it renders as the PNG does on any machine.
+fn embed_font(svg: &str) -> String {
+    use base64::Engine as _;
+    let font = base64::engine::general_purpose::STANDARD.encode(epaint_default_fonts::UBUNTU_LIGHT);
+    let style = format!(
+        "<defs><style>@font-face{{font-family:\"{SVG_FONT}\";\
+         src:url(data:font/ttf;base64,{font}) format(\"truetype\");}}</style></defs>"
+    );
+    let body = svg.replace(
+        &format!("font-family=\"{FONT}\""),
+        &format!("font-family=\"{SVG_FONT}, {FONT}\""),
+    );
+    match body.find('>') {
+        Some(end) => format!("{}\n{style}{}", &body[..=end], &body[end + 1..]),
+        None => body,
+    }
+}
 
 /// Registers the bundled font once per process; later calls return the first outcome.
 fn ensure_font() -> Result<(), String> {
@@ -90,11 +113,13 @@ fn write_both(stem: &Path, figure: &impl Figure) -> Result<(), String> {
         root.present().map_err(|e| e.to_string())
     })?;
     let svg = with_ext(stem, "svg");
-    atomic::replace_with(&svg, |tmp| {
-        let root = SVGBackend::new(tmp, size).into_drawing_area();
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
         figure.draw(&root)?;
-        root.present().map_err(|e| e.to_string())
-    })
+        root.present().map_err(|e| e.to_string())?;
+    }
+    atomic::write(&svg, embed_font(&text))
 }
 
 /// Fills the background, writes the title and returns the area below it.

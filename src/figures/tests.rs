@@ -27,6 +27,19 @@ fn check(stem: &Path, width: u32, height: u32, texts: &[&str]) {
     for t in texts {
         assert!(svg.contains(t), "{}.svg lacks {t:?}", stem.display());
     }
+    // The PNG's font travels with the SVG, and all its text is set in it.
+    assert!(
+        svg.contains(
+            "@font-face{font-family:\"mesoshock-ubuntu-light\";src:url(data:font/ttf;base64,AAEAAA"
+        ),
+        "{}.svg embeds no font",
+        stem.display()
+    );
+    assert!(
+        !svg.contains("font-family=\"sans-serif\""),
+        "{}.svg",
+        stem.display()
+    );
     if let Ok(dir) = std::env::var("FIGURES_SAMPLES") {
         std::fs::create_dir_all(&dir).unwrap();
         for ext in ["png", "svg"] {
@@ -104,6 +117,7 @@ fn log_log_sweep_with_markers() {
     let options = LineOptions {
         log_x: true,
         markers: true,
+        categorical: false,
     };
     line_panels_with(
         &stem,
@@ -124,6 +138,43 @@ fn log_log_sweep_with_markers() {
             "first order",
         ],
     );
+}
+
+/// A categorical x axis (seeds): one labelled place per distinct value in order, the
+/// values between them unlabelled, dots not joined by lines.
+#[test]
+fn categorical_axis_labels_each_value_and_joins_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let stem = dir.path().join("seeds");
+    let panel = Panel {
+        y_label: "L / D".into(),
+        series: vec![Series {
+            label: "L(0.1)".into(),
+            x: vec![7.0, 1.0, 3.0],
+            y: vec![150.0, 120.0, 180.0],
+            ..Series::default()
+        }],
+        log_y: false,
+    };
+    let options = LineOptions {
+        categorical: true,
+        ..LineOptions::default()
+    };
+    line_panels_with(&stem, "Over the seed", "geometry.seed", &[panel], options).unwrap();
+    check(&stem, 1000, TITLE_HEIGHT + PANEL_HEIGHT, &["geometry.seed"]);
+    let svg = std::fs::read_to_string(with_ext(&stem, "svg")).unwrap();
+    let tick = |v: &str| svg.contains(&format!(">\n{v}\n</text>"));
+    assert!(tick("1") && tick("3") && tick("7"), "{svg}");
+    assert!(
+        !tick("2") && !tick("5"),
+        "a place between the seeds is labelled"
+    );
+    // A polyline through points in the series' colour (tab10's first) would be a line
+    // joining dots (the legend's swatch is an empty one).
+    let joined = svg.lines().any(|l| {
+        l.starts_with("<polyline") && l.contains("stroke=\"#1F77B4\"") && !l.contains("points=\"\"")
+    });
+    assert!(!joined, "the seeds' dots are joined");
 }
 
 #[test]
@@ -191,6 +242,7 @@ fn stacked_maps_with_nan_cells() {
         values: p,
         colour_label: "pressure [Pa]".into(),
         log_colour: false,
+        curves: vec![],
     };
     let ny = 50;
     let y: Vec<f64> = (0..ny).map(|i| (i as f64 + 0.5) * 1e-5).collect();
@@ -212,6 +264,7 @@ fn stacked_maps_with_nan_cells() {
         values: rho,
         colour_label: "density [kg/m3]".into(),
         log_colour: false,
+        curves: vec![],
     };
     maps(&stem, "Shock maps", "x [m]", "t or y [m, s]", &[xt, slice]).unwrap();
     check(
@@ -239,6 +292,7 @@ fn degenerate_maps_and_fine_grids() {
         values: vec![f64::NAN; 6],
         colour_label: "nothing".into(),
         log_colour: false,
+        curves: vec![],
     };
     let one_cell = Map {
         title: "one cell".into(),
@@ -247,6 +301,7 @@ fn degenerate_maps_and_fine_grids() {
         values: vec![3.0],
         colour_label: "constant".into(),
         log_colour: false,
+        curves: vec![],
     };
     // Finer than the picture in both directions: drawn block-averaged.
     let (nx, ny) = (3000, 700);
@@ -259,6 +314,7 @@ fn degenerate_maps_and_fine_grids() {
             .collect(),
         colour_label: "wiggle".into(),
         log_colour: false,
+        curves: vec![],
     };
     maps(&stem, "Odd maps", "x", "y", &[all_nan, one_cell, fine]).unwrap();
     check(
@@ -296,6 +352,7 @@ fn bad_input_is_an_error_naming_the_file() {
         values: vec![1.0; 3],
         colour_label: String::new(),
         log_colour: false,
+        curves: vec![],
     };
     let e = maps(&stem, "Bad", "x", "y", &[map]).unwrap_err();
     assert!(e.contains("bad.png") && e.contains("wrong size"), "{e}");

@@ -11,7 +11,7 @@ use super::convergence::Line;
 use super::sweep::{Summary, thresholds_of};
 use crate::config::PipelineConfig;
 use crate::figures::{
-    LineOptions, Map, Panel, Series, finite_range, line_panels, line_panels_with, maps,
+    Curve, LineOptions, Map, Panel, Series, finite_range, line_panels, line_panels_with, maps,
     maps_equal_aspect,
 };
 use crate::io::netcdf_file::{read_column, read_number};
@@ -84,7 +84,9 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
     let front_at = |k: usize| front.get(k).copied().unwrap_or(f64::NAN);
     let mut written = vec![];
     let stem = dir.join("profiles");
-    profiles(c, &set, k, front_at(k), &stem, "")?;
+    let reflection = reflection_bound(c, src.analysis)?;
+    let marks = |k: usize| (front_at(k), reflection(set.times[k]));
+    profiles(c, &set, k, marks(k), &stem, "")?;
     written.push(stem);
     let stem = dir.join("phase_velocities");
     phase_velocities(c, &set, k, front_at(k), &stem)?;
@@ -106,7 +108,7 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
             let after = format!("{:.1} ns after the contact", (set.times[k] - contact) * 1e9);
             let name = format!("{:.1}ns", (set.times[k] - contact) * 1e9);
             let stem = dir.join(format!("profiles_{name}"));
-            profiles(c, &set, k, front_at(k), &stem, &after)?;
+            profiles(c, &set, k, marks(k), &stem, &after)?;
             written.push(stem);
             if c.geometry.dims >= 2 {
                 let stem = dir.join(format!("slices_{name}"));
@@ -121,23 +123,49 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
 /// The colour of the front's marker (light grey).
 const FRONT: (u8, u8, u8) = (150, 150, 150);
 
-/// A vertical line at `x` over the finite range of `series`, labelled "front": where
-/// the transmitted shock is, in each panel of a profile. None where `x` is not finite
-/// (no front yet) or the panel has no data.
-fn front_marker(x: f64, series: &[Series]) -> Option<Series> {
+/// A vertical line at `x` over the finite range of `series`, labelled `label` (the
+/// front, the first reflection) in each panel of a profile. None where `x` is not
+/// finite (no front yet), lies outside the panel's data (it would stretch the axis) or
+/// the panel has no data.
+fn marker(label: &str, x: f64, series: &[Series], colour: (u8, u8, u8)) -> Option<Series> {
+    let drawn = |s: &Series| {
+        s.x.iter()
+            .zip(&s.y)
+            .filter(|(_, y)| y.is_finite())
+            .map(|(&x, _)| x)
+            .collect::<Vec<f64>>()
+    };
+    let (x_lo, x_hi) = finite_range(series.iter().flat_map(drawn))?;
     let (lo, hi) = finite_range(series.iter().flat_map(|s| s.y.iter().copied()))?;
-    x.is_finite()
-        .then(|| phase("front", &[x, x], &[lo, hi], 1.0, FRONT))
+    (x.is_finite() && (x_lo..=x_hi).contains(&x))
+        .then(|| phase(label, &[x, x], &[lo, hi], 1.0, colour))
+}
+
+/// Where the earliest wave reflected from the left wall can be at each time, as the
+/// analysis bounds it (NaN before it has left the wall, or in a scene without a
+/// suspension, whose analysis has no realised phi).
+fn reflection_bound(
+    c: &PipelineConfig,
+    analysis: &Path,
+) -> Result<Box<dyn Fn(f64) -> f64>, String> {
+    let Ok(phi) = read_number(analysis, "metal_fraction_ahead_exact") else {
+        return Ok(Box::new(|_| f64::NAN));
+    };
+    let waves = crate::stages::exact::waves::Waves::of(c, phi)?;
+    Ok(Box::new(move |t| {
+        waves.left_reflection_position(t).unwrap_or(f64::NAN)
+    }))
 }
 
 /// The paper's Fig. 5 at snapshot `k`: section-averaged pressure, u_x and volume
-/// fractions along x, the front at `front` (m) marked in each panel; `after` (when not
-/// empty) says the time after the contact.
+/// fractions along x, the front at `front` and the earliest reflected wave at
+/// `reflection` (m) marked in each panel where they lie in it; `after` (when not empty)
+/// says the time after the contact.
 fn profiles(
     c: &PipelineConfig,
     set: &ProfileSet,
     k: usize,
-    front: f64,
+    (front, reflection): (f64, f64),
     stem: &Path,
     after: &str,
 ) -> Result<(), String> {
@@ -192,9 +220,16 @@ fn profiles(
         },
     ];
     for panel in &mut panels {
-        if let Some(marker) = front_marker(front / d, &panel.series) {
-            panel.series.push(marker);
-        }
+        let marks = [
+            marker("front", front / d, &panel.series, FRONT),
+            marker(
+                "first reflection (earliest)",
+                reflection / d,
+                &panel.series,
+                REFLECTION,
+            ),
+        ];
+        panel.series.extend(marks.into_iter().flatten());
     }
     line_panels(
         stem,
@@ -303,6 +338,7 @@ fn x_t(c: &PipelineConfig, src: &Sources, set: &ProfileSet, stem: &Path) -> Resu
     } else {
         (set, format!("{} snapshots", set.times.len()))
     };
+    let curves = x_t_curves(c, src, &xt.times)?;
     let map = |title: &str, field: &str, scale: f64, colour_label: &str| Map {
         title: title.into(),
         x: xt.x.iter().map(|x| x / d).collect(),
@@ -312,6 +348,7 @@ fn x_t(c: &PipelineConfig, src: &Sources, set: &ProfileSet, stem: &Path) -> Resu
             .collect(),
         colour_label: colour_label.into(),
         log_colour: false,
+        curves: curves.clone(),
     };
     maps(
         stem,
@@ -333,6 +370,46 @@ fn x_t(c: &PipelineConfig, src: &Sources, set: &ProfileSet, stem: &Path) -> Resu
             ),
         ],
     )
+}
+
+/// The colour of the first reflection's bound on the x-t maps (red).
+const REFLECTION: (u8, u8, u8) = (230, 50, 50);
+
+/// The lines over an x-t map (x in D, t in ns) at `times`: the measured front (white),
+/// and the earliest a wave reflected from a wall can be, as the analysis bounds it (red:
+/// the left wall's reflection running back at the fastest signal speed, and the time
+/// the transmitted shock reaches the right wall, after which everything may feel it).
+fn x_t_curves(c: &PipelineConfig, src: &Sources, times: &[f64]) -> Result<Vec<Curve>, String> {
+    let d = c.geometry.diameter;
+    let t = read_column(src.analysis, schema::SERIES_TIME.name)?;
+    let x = read_column(src.analysis, schema::SERIES_FRONT.name)?;
+    let mut curves = vec![Curve {
+        label: "front".into(),
+        points: t.iter().zip(&x).map(|(t, x)| (x / d, t * 1e9)).collect(),
+        colour: (255, 255, 255),
+    }];
+    let reflection = reflection_bound(c, src.analysis)?;
+    let points: Vec<(f64, f64)> = times
+        .iter()
+        .map(|&t| (reflection(t) / d, t * 1e9))
+        .collect();
+    if points.iter().any(|p| p.0.is_finite()) {
+        curves.push(Curve {
+            label: "first reflection (earliest)".into(),
+            points,
+            colour: REFLECTION,
+        });
+    }
+    let wall = read_number(src.analysis, "right_wall_time").unwrap_or(f64::INFINITY) * 1e9;
+    if times.last().is_some_and(|&t| t * 1e9 >= wall) {
+        let (lo, hi) = (-c.geometry.fluid_length, c.geometry.suspension_length);
+        curves.push(Curve {
+            label: "right wall reached".into(),
+            points: vec![(lo / d, wall), (hi / d, wall)],
+            colour: REFLECTION,
+        });
+    }
+    Ok(curves)
 }
 
 /// The slices of snapshot `k` centred on its front (the box's start when it has none).
@@ -417,6 +494,7 @@ fn length_history(src: &Sources, dir: &Path) -> Result<Option<PathBuf>, String> 
         LineOptions {
             log_x: false,
             markers: true,
+            categorical: false,
         },
     )?;
     Ok(Some(stem))
@@ -495,6 +573,7 @@ fn slices<const D: usize>(
         values,
         colour_label: label.into(),
         log_colour: false,
+        curves: vec![],
     };
     // A title that also names the time after the contact has room for less.
     let plane = match (D, after.is_empty()) {
@@ -514,6 +593,7 @@ fn slices<const D: usize>(
         &[
             Map {
                 log_colour: true,
+                curves: vec![],
                 ..map("density (log scale)", field(0, 1.0), "kg/m³")
             },
             map("pressure", field(1, 1e-9), "GPa"),
@@ -536,9 +616,11 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
     let groups = line_groups(summary);
     let thresholds = thresholds_of(&summary.columns());
     let stem = dir.join("relaxation_length");
+    // A seed names a placement, not a quantity: its runs are categories.
     let options = LineOptions {
         log_x: false,
         markers: true,
+        categorical: parameter.rsplit('.').next() == Some("seed"),
     };
     if groups.len() > 1 {
         let panels: Vec<Panel> = thresholds
@@ -786,6 +868,7 @@ pub fn convergence_figures(lines: &[Line], dir: &Path) -> Result<Vec<PathBuf>, S
             LineOptions {
                 log_x: true,
                 markers: true,
+                categorical: false,
             },
         )?;
         stems.push(stem);
