@@ -361,8 +361,11 @@ impl MapFigure<'_> {
             cells,
         };
         if log {
-            // Decades only: plotters' default puts a label on every 1-9 multiple.
-            bar.draw(&bar_area, (lo..hi).log_scale(), 4)
+            // Plotters' own log ticks are decades, one or two labels over water and
+            // gold: 1, 2 and 5 times each decade instead.
+            let points = log_ticks(lo, hi);
+            let n = points.len();
+            bar.draw(&bar_area, (lo..hi).log_scale().with_key_points(points), n)
         } else {
             bar.draw(&bar_area, lo..hi, 11)
         }
@@ -451,6 +454,26 @@ fn clipped_runs(
         }
     }
     runs
+}
+
+/// Tick values for a log scale over `lo..=hi`: 1, 2 and 5 times each power of ten
+/// within it (decades alone where that gives more than ten; the ends where it gives
+/// fewer than two).
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let (first, last) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let within = |mantissas: &[f64]| -> Vec<f64> {
+        (first..=last)
+            .flat_map(|e| mantissas.iter().map(move |m| m * 10f64.powi(e)))
+            .filter(|v| (lo * (1.0 - 1e-12)..=hi * (1.0 + 1e-12)).contains(v))
+            .collect()
+    };
+    let fine = within(&[1.0, 2.0, 5.0]);
+    match fine.len() {
+        // Less than a factor of two and a half: the ends, so the bar has labels.
+        0 | 1 => vec![lo, hi],
+        n if n > 10 => within(&[1.0]),
+        _ => fine,
+    }
 }
 
 /// A map's colour bar: its description, tick labels and colour cells.
@@ -562,7 +585,21 @@ fn edges(centres: &[f64]) -> Vec<f64> {
 
 #[cfg(test)]
 mod tests {
-    use super::clipped_runs;
+    use super::{clipped_runs, log_ticks};
+
+    /// Water to gold gets 1-2-5 ticks; many decades get decades alone.
+    #[test]
+    fn log_ticks_are_one_two_five_per_decade() {
+        assert_eq!(
+            log_ticks(1400.0, 33000.0),
+            [2000.0, 5000.0, 10000.0, 20000.0]
+        );
+        assert_eq!(
+            log_ticks(1.0, 1e6),
+            [1.0, 10.0, 100.0, 1000.0, 1e4, 1e5, 1e6]
+        );
+        assert_eq!(log_ticks(3.0, 4.0), [3.0, 4.0]);
+    }
 
     /// A line crossing the box is cut at its edges, one leaving and re-entering is two
     /// runs, one wholly outside is none, and NaN breaks it.

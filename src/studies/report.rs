@@ -142,13 +142,14 @@ fn marker(label: &str, x: f64, series: &[Series], colour: (u8, u8, u8)) -> Optio
 }
 
 /// Where the earliest wave reflected from the left wall can be at each time, as the
-/// analysis bounds it (NaN before it has left the wall, or in a scene without a
-/// suspension, whose analysis has no realised phi).
+/// analysis bounds it (NaN before it has left the wall; in a window, which has no left
+/// wall; or in a scene without a suspension, whose analysis has no realised phi).
 fn reflection_bound(
     c: &PipelineConfig,
     analysis: &Path,
 ) -> Result<Box<dyn Fn(f64) -> f64>, String> {
-    let Ok(phi) = read_number(analysis, "metal_fraction_ahead_exact") else {
+    let phi = read_number(analysis, "metal_fraction_ahead_exact");
+    let Some(phi) = phi.ok().filter(|_| !c.geometry.is_window()) else {
         return Ok(Box::new(|_| f64::NAN));
     };
     let waves = crate::stages::exact::waves::Waves::of(c, phi)?;

@@ -128,7 +128,8 @@ impl Stage for AnalysisStage {
         // 11: a window's zones and plateaus end where its outflows' waves can be.
         // 12: a shock speed only over 3 D of suspension; why a value is not measured.
         // 13: CF layout: results as variables, a time coordinate.
-        13
+        // 14: a window has no left wall to flag reflections from.
+        14
     }
     fn params(&self) -> serde_yaml::Value {
         let mut v = serde_yaml::to_value(&self.params).expect("parameters serialise");
