@@ -155,6 +155,11 @@ fn errors_fall_with_resolution_and_a_new_resolution_computes_only_itself() {
     ] {
         assert!(study.join(f).is_file(), "{f}");
     }
+    // The tables as their users open them: the CF checker and xarray.
+    common::python::check_netcdf(
+        &[study.join("convergence.nc"), study.join("summary.nc")],
+        (0.0, 0.0),
+    );
 
     // figures: the same tables from the cache, nothing computed.
     std::fs::remove_file(study.join("convergence.csv")).unwrap();

@@ -7,7 +7,7 @@
 mod common;
 
 use common::process::{mesoshock, printed_output};
-use common::python::{python, run_reader};
+use common::python::check_netcdf;
 use mesoshock::io::profiles::read_profiles;
 use std::path::{Path, PathBuf};
 
@@ -72,22 +72,6 @@ fn run(dir: &Path, yaml: &str) -> Vec<PathBuf> {
         .collect()
 }
 
-/// The published CF standard name table that `.ci/setup` puts beside the environment.
-fn standard_names() -> PathBuf {
-    let venv = python()
-        .parent()
-        .and_then(Path::parent)
-        .map(Path::to_path_buf)
-        .unwrap();
-    let table = venv.join("share/cf/cf-standard-name-table.xml");
-    assert!(
-        table.is_file(),
-        "{} is missing: `bash .ci/setup` installs it",
-        table.display()
-    );
-    table
-}
-
 #[test]
 fn cf_checker_and_xarray_accept_every_output() {
     let dirs: Vec<tempfile::TempDir> = (0..3).map(|_| tempfile::tempdir().unwrap()).collect();
@@ -112,23 +96,7 @@ fn cf_checker_and_xarray_accept_every_output() {
     };
     let (k, i) = (nearest(&ours.times, t), nearest(&ours.x, x));
 
-    let table = standard_names();
-    let (t_arg, x_arg) = (PathBuf::from(t.to_string()), PathBuf::from(x.to_string()));
-    let mut args: Vec<&Path> = vec![&table, &t_arg, &x_arg];
-    args.extend(files.iter().map(PathBuf::as_path));
-    let report = run_reader("check_netcdf.py", &args);
-    for f in &files {
-        let r = &report[f.to_str().unwrap()];
-        let cf = &r["cf"];
-        assert_eq!(
-            (cf["errors"].as_u64(), cf["warnings"].as_u64()),
-            (Some(0), Some(0)),
-            "{}: {:#}",
-            f.display(),
-            cf["messages"]
-        );
-        assert_eq!(r["without_units"], serde_json::json!([]), "{}", f.display());
-    }
+    let report = check_netcdf(&files, (t, x));
     for (k, stage) in STAGES.iter().enumerate().skip(2) {
         for f in [&files[k], &files[k + 5]] {
             let coords = &report[f.to_str().unwrap()]["coords"];

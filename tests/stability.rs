@@ -87,7 +87,8 @@ fn a_failed_run_is_recorded_and_read_back_without_computing() {
     assert_eq!(past[col("outcome")], "unanalysed", "{csv}");
     assert_eq!(past[col("past_eos_limit")], "1");
     assert_eq!(past[col("stage")], "analysis");
-    assert!(study.join("stability.nc").is_file());
+    // The stability table as its users open it: the CF checker and xarray.
+    common::python::check_netcdf(&[study.join("stability.nc")], (0.0, 0.0));
     assert!(study.join("stability_1.png").is_file());
     assert!(study.join("stability_1.svg").is_file());
     let records = d.join("artifacts/failures");

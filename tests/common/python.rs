@@ -44,3 +44,43 @@ pub fn run_reader(script: &str, args: &[&Path]) -> serde_json::Value {
         )
     })
 }
+
+/// The published CF standard name table that `.ci/setup` puts beside the environment.
+pub fn standard_names() -> PathBuf {
+    let venv = python()
+        .parent()
+        .and_then(Path::parent)
+        .map(Path::to_path_buf)
+        .unwrap();
+    let table = venv.join("share/cf/cf-standard-name-table.xml");
+    assert!(
+        table.is_file(),
+        "{} is missing: `bash .ci/setup` installs it",
+        table.display()
+    );
+    table
+}
+
+/// Open `files` with the CF checker and xarray (tests/readers/check_netcdf.py, at time
+/// `t` and position `x` for profiles), assert that the checker reports no error and
+/// no warning and that xarray finds units on every variable; the report, by file.
+pub fn check_netcdf(files: &[PathBuf], (t, x): (f64, f64)) -> serde_json::Value {
+    let table = standard_names();
+    let (t_arg, x_arg) = (PathBuf::from(t.to_string()), PathBuf::from(x.to_string()));
+    let mut args: Vec<&Path> = vec![&table, &t_arg, &x_arg];
+    args.extend(files.iter().map(PathBuf::as_path));
+    let report = run_reader("check_netcdf.py", &args);
+    for f in files {
+        let r = &report[f.to_str().unwrap()];
+        let cf = &r["cf"];
+        assert_eq!(
+            (cf["errors"].as_u64(), cf["warnings"].as_u64()),
+            (Some(0), Some(0)),
+            "{}: {:#}",
+            f.display(),
+            cf["messages"]
+        );
+        assert_eq!(r["without_units"], serde_json::json!([]), "{}", f.display());
+    }
+    report
+}
