@@ -15,7 +15,8 @@ use super::progress::Progress;
 use super::{as_pairs, output_attributes, scene};
 use crate::config::{PipelineConfig, RelaxParams};
 use crate::engine::stage::{Stage, StageContext};
-use crate::io::particle_states::{read_state, write_state};
+use crate::io::particle_states::{read_state, write_state_with};
+use crate::io::schema::VarSpec;
 use crate::physics::eos::Eos;
 use crate::physics::roots::bisect;
 use crate::sph::particles::{Materials, State};
@@ -142,17 +143,33 @@ impl RelaxStage {
             self.name(),
             ctx.key,
             &self.params,
-            &[
-                ("relax_steps", steps.to_string()),
-                ("residual_specific_kinetic_energy", format!("{residual:e}")),
-                ("relax_note", note.to_string()),
-            ],
+            &[("relax_note", note.to_string())],
         )?;
-        write_state(
+        let numbers = [
+            (
+                VarSpec {
+                    name: "relax_steps",
+                    units: "1",
+                    long_name: "damped steps the relaxation took",
+                },
+                steps as f64,
+            ),
+            (
+                VarSpec {
+                    name: "residual_specific_kinetic_energy",
+                    units: "J kg-1",
+                    long_name: "kinetic energy per unit mass left when the relaxation stopped",
+                },
+                residual,
+            ),
+        ];
+        write_state_with(
             &ctx.output_path(self),
             &state,
             &[&materials.0[0].name, &materials.0[1].name],
             &as_pairs(&attrs),
+            &[],
+            &numbers,
         )
     }
 }
@@ -165,7 +182,8 @@ impl Stage for RelaxStage {
         // 2: pairs visited once, from sorted forward lists: other last bits
         //    (CHANGELOG.md).
         // 3: CF layout: mass units by dimension, material flags.
-        3
+        // 4: the step count and residual as numbers (0-d variables), not text.
+        4
     }
     fn params(&self) -> serde_yaml::Value {
         serde_yaml::to_value(&self.params).expect("parameters serialise")

@@ -63,7 +63,8 @@ pub fn standard_names() -> PathBuf {
 
 /// Open `files` with the CF checker and xarray (tests/readers/check_netcdf.py, at time
 /// `t` and position `x` for profiles), assert that the checker reports no error and
-/// no warning and that xarray finds units on every variable; the report, by file.
+/// no warning, that xarray finds units on every variable and that no global attribute
+/// holds a number as text; the report, by file.
 pub fn check_netcdf(files: &[PathBuf], (t, x): (f64, f64)) -> serde_json::Value {
     let table = standard_names();
     let (t_arg, x_arg) = (PathBuf::from(t.to_string()), PathBuf::from(x.to_string()));
@@ -81,6 +82,12 @@ pub fn check_netcdf(files: &[PathBuf], (t, x): (f64, f64)) -> serde_json::Value 
             cf["messages"]
         );
         assert_eq!(r["without_units"], serde_json::json!([]), "{}", f.display());
+        assert_eq!(
+            r["numbers_as_text"],
+            serde_json::json!([]),
+            "{}",
+            f.display()
+        );
     }
     report
 }

@@ -1,7 +1,8 @@
 """Open mesoshock's NetCDF files the way their users do: the CF checker (cfchecker,
 with the standard name table .ci/setup installs and the local tables beside this
 script) and xarray. Prints one JSON object: for each file, the checker's error and
-warning counts and messages, the variables xarray finds without units, the file's
+warning counts and messages, the variables xarray finds without units, the global
+attributes that hold a number as text, the file's
 dimensions and coordinates, and, where the file has profiles on (time, x), the value
 xarray selects at the time and position given on the command line.
 
@@ -39,6 +40,14 @@ def cf_check(path, names):
     }
 
 
+def is_number(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
 def number(value):
     value = float(value)
     return None if math.isnan(value) else value
@@ -51,6 +60,9 @@ def xarray_view(path, t, x):
             "coords": sorted(ds.coords),
             "without_units": sorted(
                 name for name, v in ds.variables.items() if "units" not in v.attrs
+            ),
+            "numbers_as_text": sorted(
+                name for name, v in ds.attrs.items() if isinstance(v, str) and is_number(v)
             ),
         }
         if "pressure_mixture" in ds and "x" in ds.coords:
