@@ -183,7 +183,8 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
     let bins = |width: f64| ((length / (width * g.diameter)) - 1e-9).ceil().max(1.0);
     let series_bins = bins(i.series_bin_width);
     let snapshots = (i.snapshots.len() + 1) as f64;
-    // The history (one row of HISTORY_COLS a step) and the time series stay in memory.
+    // The history (one row of schema::history_columns, 8 values, a step) and the time
+    // series stay in memory.
     let history = steps * 64.0;
     let series = records * (1.0 + PROFILE_VARS.len() as f64 * series_bins) * 8.0;
     let output = per_snapshot * snapshots + everyone * 9.0 + history + series;

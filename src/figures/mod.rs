@@ -51,12 +51,17 @@ const SVG_FONT: &str = "mesoshock-ubuntu-light";
 /// `svg` (as plotters writes it) with the bundled font embedded in an `@font-face`
 /// rule and its text set in it, so it renders as the PNG does on any machine.
 fn embed_font(svg: &str) -> String {
-    use base64::Engine as _;
-    let font = base64::engine::general_purpose::STANDARD.encode(epaint_default_fonts::UBUNTU_LIGHT);
-    let style = format!(
-        "<defs><style>@font-face{{font-family:\"{SVG_FONT}\";\
-         src:url(data:font/ttf;base64,{font}) format(\"truetype\");}}</style></defs>"
-    );
+    // The font's 480 kB of base64, encoded once per process.
+    static STYLE: OnceLock<String> = OnceLock::new();
+    let style = STYLE.get_or_init(|| {
+        use base64::Engine as _;
+        let font =
+            base64::engine::general_purpose::STANDARD.encode(epaint_default_fonts::UBUNTU_LIGHT);
+        format!(
+            "<defs><style>@font-face{{font-family:\"{SVG_FONT}\";\
+             src:url(data:font/ttf;base64,{font}) format(\"truetype\");}}</style></defs>"
+        )
+    });
     let body = svg.replace(
         &format!("font-family=\"{FONT}\""),
         &format!("font-family=\"{SVG_FONT}, {FONT}\""),

@@ -44,6 +44,16 @@ pub(crate) fn put_scalar(
     put(f, path, spec, &[], &[value])
 }
 
+/// Variable `name` of a file being written, for its attributes.
+fn variable_mut<'f>(
+    f: &'f mut netcdf::FileMut,
+    path: &Path,
+    name: &str,
+) -> Result<netcdf::VariableMut<'f>, String> {
+    f.variable_mut(name)
+        .ok_or_else(|| format!("{}: no variable '{name}'", path.display()))
+}
+
 /// Give variable `name` the text attributes `attrs` beside its units and long_name
 /// (CF's axis, comment and the like).
 pub(crate) fn annotate(
@@ -52,9 +62,7 @@ pub(crate) fn annotate(
     name: &str,
     attrs: &[(&str, &str)],
 ) -> Result<(), String> {
-    let mut v = f
-        .variable_mut(name)
-        .ok_or_else(|| format!("{}: no variable '{name}'", path.display()))?;
+    let mut v = variable_mut(f, path, name)?;
     for (k, text) in attrs {
         v.put_attribute(k, *text)
             .map_err(|e| fail(path, &format!("{name}:{k}"), e))?;
@@ -70,9 +78,7 @@ pub(crate) fn flags(
     name: &str,
     names: &[&str],
 ) -> Result<(), String> {
-    let mut v = f
-        .variable_mut(name)
-        .ok_or_else(|| format!("{}: no variable '{name}'", path.display()))?;
+    let mut v = variable_mut(f, path, name)?;
     let ids: Vec<u8> = (0..names.len()).map(|k| k as u8).collect();
     let meanings: Vec<String> = names.iter().map(|n| n.replace(' ', "_")).collect();
     v.put_attribute("flag_values", ids)

@@ -4,7 +4,9 @@
 //! caller's global attributes (program version, stage, key, parameters as YAML).
 //! float64 throughout, so a state read back is the state written, bit for bit.
 
-use super::netcdf_file::{add, annotate, create, fail, flags, open, put, read_column, values};
+use super::netcdf_file::{
+    add, annotate, create, fail, flags, open, put, put_scalar, read_column, values,
+};
 use super::schema::{self, VarSpec};
 use crate::sph::Vector;
 use crate::sph::particles::{Particles, State};
@@ -197,7 +199,7 @@ pub fn write_state_with<const D: usize>(
     put(&mut f, path, &schema::MATERIAL, &["particle"], &p.material)?;
     flags(&mut f, path, schema::MATERIAL.name, materials)?;
     for (spec, value) in scalars {
-        put(&mut f, path, spec, &[], &[*value])?;
+        put_scalar(&mut f, path, spec, *value)?;
     }
     write_tables(&mut f, path, tables)
 }

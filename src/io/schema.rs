@@ -35,14 +35,13 @@ pub const MASS: VarSpec<'static> = VarSpec {
 /// kg in 3D.
 pub fn mass(dims: usize) -> VarSpec<'static> {
     VarSpec {
-        units: match dims {
-            1 => "kg m-2",
-            2 => "kg m-1",
-            _ => "kg",
-        },
+        units: per_extent(dims, MASS_UNITS),
         ..MASS
     }
 }
+
+/// The units of a mass in 1D, 2D and 3D (per m^2, per m, whole), for [`per_extent`].
+pub const MASS_UNITS: [&str; 3] = ["kg m-2", "kg m-1", "kg"];
 /// Density.
 pub const DENSITY: VarSpec<'static> = VarSpec {
     name: "density",
@@ -95,6 +94,20 @@ pub const PHI_REALISED: VarSpec<'static> = VarSpec {
     name: "phi_realised",
     units: "1",
     long_name: "metal volume fraction of the particles placed",
+};
+
+/// The damped steps the relaxation took.
+pub const RELAX_STEPS: VarSpec<'static> = VarSpec {
+    name: "relax_steps",
+    units: "1",
+    long_name: "damped steps the relaxation took",
+};
+
+/// What the relaxation left: kinetic energy per unit mass.
+pub const RELAX_RESIDUAL: VarSpec<'static> = VarSpec {
+    name: "residual_specific_kinetic_energy",
+    units: "J kg-1",
+    long_name: "kinetic energy per unit mass left when the relaxation stopped",
 };
 
 /// Every particle variable, in file order.

@@ -4,8 +4,8 @@
 //! density (mass over volume), the mass-weighted x velocity (u_f, u_M) and the volume
 //! fraction; and the same for the mixture. Particle volume is m / rho. These are the
 //! quantities of the paper's Fig. 5, and what the analysis reads. Beside them it
-//! writes out the impact's dense time series of the same fields (`series_*` on
-//! (series, series_x)), which the x-t diagram is drawn from.
+//! carries over the impact's dense time series of the same fields (`series_*` on
+//! (series_time, series_x)), which the x-t diagram is drawn from.
 
 use super::{as_pairs, output_attributes, scene};
 use crate::config::{AverageParams, PipelineConfig};

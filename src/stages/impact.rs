@@ -18,7 +18,7 @@
 use super::average::Bins;
 use super::progress::Progress;
 use super::series::SeriesRecorder;
-use super::window::{self, WINDOW_COLS, Window, over_everyone};
+use super::window::{self, Window, over_everyone};
 use super::{as_pairs, output_attributes, scene};
 use crate::config::{
     EnergySplitName, ImpactParams, IntegratorName, LimiterName, MonaghanFormName, OrderName,
@@ -46,9 +46,6 @@ use crate::sph::timestep::TimeStepRule;
 use std::fs;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
-
-/// Columns of one history row.
-const HISTORY_COLS: usize = 8;
 
 /// The impact stage.
 pub struct ImpactStage {
@@ -78,8 +75,8 @@ struct Recorder<'a, const D: usize> {
     /// The leapfrog's carried rates as columns ([`Carried::to_columns`]), set before a
     /// step that writes a checkpoint.
     carried: Option<(Vec<f64>, Vec<f64>)>,
-    /// The names and units of the tables' columns.
-    columns: TableNames,
+    /// The centres of the time series' bins, which the output's `series_x` holds.
+    series_x: Vec<f64>,
 }
 
 fn checkpoint_paths(work: &Path, step: u64) -> (PathBuf, PathBuf) {
@@ -94,26 +91,17 @@ impl<const D: usize> Recorder<'_, D> {
     /// checkpoints and the output, each column a variable of its own; the series on
     /// (series_time, series_x) as the average stage writes it.
     fn tables(&self) -> Vec<Table<'_>> {
-        let names = &self.columns;
         let bins = self.series.bins();
         let mut series = vec![TableColumn::scalar(schema::SERIES_TIME)];
         series.extend(
-            names
-                .series
+            schema::SERIES_VARS
                 .iter()
                 .map(|spec| TableColumn::wide(*spec, schema::SERIES_X.name, bins)),
         );
         let mut tables = vec![
             Table {
                 row_dim: "step",
-                columns: names
-                    .history
-                    .iter()
-                    .map(|spec| TableColumn {
-                        attrs: STEP_COORDINATE,
-                        ..TableColumn::scalar(*spec)
-                    })
-                    .collect(),
+                columns: of_time(&schema::history_columns(D), STEP_COORDINATE),
                 data: &self.history,
             },
             Table {
@@ -122,7 +110,7 @@ impl<const D: usize> Recorder<'_, D> {
                     attrs: X_AXIS,
                     ..TableColumn::scalar(schema::SERIES_X)
                 }],
-                data: &names.series_x,
+                data: &self.series_x,
             },
             Table {
                 row_dim: schema::SERIES_DIM,
@@ -133,14 +121,7 @@ impl<const D: usize> Recorder<'_, D> {
         if let Some(w) = &self.window {
             tables.push(Table {
                 row_dim: "window_record",
-                columns: names
-                    .window
-                    .iter()
-                    .map(|spec| TableColumn {
-                        attrs: WINDOW_COORDINATE,
-                        ..TableColumn::scalar(*spec)
-                    })
-                    .collect(),
+                columns: of_time(&window::window_columns(D), WINDOW_COORDINATE),
                 data: &w.rows,
             });
         }
@@ -287,31 +268,25 @@ const WINDOW_COORDINATE: &[(&str, &str)] = &[("coordinates", "window_time")];
 /// A bin-centre coordinate runs along x.
 const X_AXIS: &[(&str, &str)] = &[("axis", "X")];
 
-/// The names and units of the tables' columns for a `D`-dimensional scene, and the
-/// series' bin centres: what [`Recorder::tables`] borrows.
-struct TableNames {
-    history: [VarSpec<'static>; HISTORY_COLS],
-    series: Vec<VarSpec<'static>>,
-    series_x: Vec<f64>,
-    window: [VarSpec<'static>; WINDOW_COLS],
+/// One-value columns `specs` whose `attrs` name the time they are functions of.
+fn of_time(
+    specs: &[VarSpec<'static>],
+    attrs: &'static [(&'static str, &'static str)],
+) -> Vec<TableColumn<'static>> {
+    specs
+        .iter()
+        .map(|spec| TableColumn {
+            attrs,
+            ..TableColumn::scalar(*spec)
+        })
+        .collect()
 }
 
-impl TableNames {
-    fn new(dims: usize, series_x: Vec<f64>) -> Self {
-        Self {
-            history: schema::history_columns(dims),
-            series: schema::SERIES_VARS.to_vec(),
-            series_x,
-            window: window::window_columns(dims),
-        }
-    }
-
-    /// The series' column names, in row order (after its time).
-    fn series_names(&self) -> Vec<&'static str> {
-        std::iter::once(schema::SERIES_TIME.name)
-            .chain(self.series.iter().map(|v| v.name))
-            .collect()
-    }
+/// The series' column names, in row order: its time, then each field.
+fn series_names() -> Vec<&'static str> {
+    std::iter::once(schema::SERIES_TIME.name)
+        .chain(schema::SERIES_VARS.iter().map(|v| v.name))
+        .collect()
 }
 
 impl<const D: usize> Observer<D> for Recorder<'_, D> {
@@ -406,12 +381,11 @@ fn newest_checkpoint<const D: usize>(
             return None;
         }
         let state = read_state::<D>(&nc).ok()?;
-        let names = TableNames::new(D, vec![]);
-        let history = read_table(&nc, "step", &names.history.map(|c| c.name)).ok()?;
-        let series = read_table(&nc, schema::SERIES_DIM, &names.series_names()).ok()?;
+        let history = read_history(&nc).ok()?;
+        let series = read_table(&nc, schema::SERIES_DIM, &series_names()).ok()?;
         let window = if window {
             Some((
-                read_table(&nc, "window_record", &names.window.map(|c| c.name)).ok()?,
+                window::read_rows(&nc).ok()?,
                 read_column(&nc, schema::WINDOW_IDENTITY.name).ok()?,
             ))
         } else {
@@ -643,7 +617,7 @@ impl ImpactStage {
             crossed: None,
             window,
             carried: None,
-            columns: TableNames::new(D, bins_centres),
+            series_x: bins_centres,
         };
         for (k, &target) in targets.iter().enumerate() {
             let snap = snapshot(k);

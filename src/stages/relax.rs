@@ -16,7 +16,7 @@ use super::{as_pairs, output_attributes, scene};
 use crate::config::{PipelineConfig, RelaxParams};
 use crate::engine::stage::{Stage, StageContext};
 use crate::io::particle_states::{read_state, write_state_with};
-use crate::io::schema::VarSpec;
+use crate::io::schema;
 use crate::physics::eos::Eos;
 use crate::physics::roots::bisect;
 use crate::sph::particles::{Materials, State};
@@ -146,22 +146,8 @@ impl RelaxStage {
             &[("relax_note", note.to_string())],
         )?;
         let numbers = [
-            (
-                VarSpec {
-                    name: "relax_steps",
-                    units: "1",
-                    long_name: "damped steps the relaxation took",
-                },
-                steps as f64,
-            ),
-            (
-                VarSpec {
-                    name: "residual_specific_kinetic_energy",
-                    units: "J kg-1",
-                    long_name: "kinetic energy per unit mass left when the relaxation stopped",
-                },
-                residual,
-            ),
+            (schema::RELAX_STEPS, steps as f64),
+            (schema::RELAX_RESIDUAL, residual),
         ];
         write_state_with(
             &ctx.output_path(self),

@@ -7,7 +7,6 @@
 //! same rows as an uninterrupted one.
 
 use super::average::{Bins, section_average};
-use crate::io::profiles::ProfileSet;
 use crate::io::schema::PROFILE_VARS;
 use crate::sph::particles::{Materials, State};
 
@@ -83,38 +82,40 @@ impl SeriesRecorder {
     }
 }
 
-/// The rows of [`SeriesRecorder`] as a profile set on `bins` (times, bin centres and
-/// each field row-major [record][bin]).
-pub fn decode(rows: &[f64], bins: &Bins) -> Result<ProfileSet, String> {
-    let (n_fields, n_bins) = (PROFILE_VARS.len(), bins.count);
-    let len = 1 + n_fields * n_bins;
-    if !rows.len().is_multiple_of(len) {
-        return Err(format!(
-            "time series of {} values is not a whole number of rows of {len} ({n_bins} bins)",
-            rows.len()
-        ));
-    }
-    let records = rows.len() / len;
-    let mut set = ProfileSet {
-        times: Vec::with_capacity(records),
-        x: bins.centres(),
-        fields: vec![Vec::with_capacity(records * n_bins); n_fields],
-    };
-    for row in rows.chunks_exact(len) {
-        set.times.push(row[0]);
-        for (f, field) in set.fields.iter_mut().enumerate() {
-            field.extend_from_slice(&row[1 + f * n_bins..1 + (f + 1) * n_bins]);
-        }
-    }
-    Ok(set)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::profiles::ProfileSet;
     use crate::physics::material::Material;
     use crate::sph::Vector;
     use crate::sph::lattice::{Initial, Lattice};
+
+    /// The rows of [`SeriesRecorder`] as a profile set (the layout the impact writes
+    /// them out in, as `series_*` variables) on `bins` (times, bin centres and
+    /// each field row-major [record][bin]).
+    fn decode(rows: &[f64], bins: &Bins) -> Result<ProfileSet, String> {
+        let (n_fields, n_bins) = (PROFILE_VARS.len(), bins.count);
+        let len = 1 + n_fields * n_bins;
+        if !rows.len().is_multiple_of(len) {
+            return Err(format!(
+                "time series of {} values is not a whole number of rows of {len} ({n_bins} bins)",
+                rows.len()
+            ));
+        }
+        let records = rows.len() / len;
+        let mut set = ProfileSet {
+            times: Vec::with_capacity(records),
+            x: bins.centres(),
+            fields: vec![Vec::with_capacity(records * n_bins); n_fields],
+        };
+        for row in rows.chunks_exact(len) {
+            set.times.push(row[0]);
+            for (f, field) in set.fields.iter_mut().enumerate() {
+                field.extend_from_slice(&row[1 + f * n_bins..1 + (f + 1) * n_bins]);
+            }
+        }
+        Ok(set)
+    }
 
     fn state(t: f64) -> State<1> {
         let materials = Materials(vec![Material::water(), Material::gold()]);

@@ -42,7 +42,7 @@ use super::inclusions::CentreIndex;
 use crate::config::{GeometryParams, Outflow, WindowParams};
 use crate::io::netcdf_file::dimension_lengths;
 use crate::io::particle_states::read_table;
-use crate::io::schema::{VarSpec, per_extent};
+use crate::io::schema::{MASS_UNITS, VarSpec, per_extent};
 use crate::physics::hugoniot::shock_from_reference;
 use crate::physics::kernel::WendlandC2;
 use crate::physics::material::Material;
@@ -72,7 +72,7 @@ pub const BUFFER_COL: usize = 19;
 /// The window's rows as named variables on dimension `window_record`, one per column
 /// of [`WINDOW_COLS`], with the units of a `dims`-dimensional scene.
 pub fn window_columns(dims: usize) -> [VarSpec<'static>; WINDOW_COLS] {
-    let mass = per_extent(dims, ["kg m-2", "kg m-1", "kg"]);
+    let mass = per_extent(dims, MASS_UNITS);
     let momentum = per_extent(dims, ["kg m-1 s-1", "kg s-1", "kg m s-1"]);
     let energy = per_extent(dims, ["J m-2", "J m-1", "J"]);
     let spec = |name, units, long_name| VarSpec {

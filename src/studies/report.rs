@@ -8,7 +8,7 @@
 //! particle file for ParaView the same way, from the artifact alone.
 
 use super::convergence::Line;
-use super::sweep::{Summary, thresholds_of};
+use super::sweep::{LENGTH_COLUMN, Summary, thresholds_of};
 use crate::config::PipelineConfig;
 use crate::figures::{
     Curve, LineOptions, Map, Panel, Series, finite_range, line_panels, line_panels_with, maps,
@@ -92,7 +92,7 @@ pub fn pipeline_figures(src: &Sources, dir: &Path) -> Result<Vec<PathBuf>, Strin
     phase_velocities(c, &set, k, front_at(k), &stem)?;
     written.push(stem);
     let stem = dir.join("x_t");
-    x_t(c, src, &set, &stem)?;
+    x_t(c, src, &set, &*reflection, &stem)?;
     written.push(stem);
     if c.geometry.dims >= 2 {
         let stem = dir.join("slices");
@@ -148,8 +148,7 @@ fn reflection_bound(
     c: &PipelineConfig,
     analysis: &Path,
 ) -> Result<Box<dyn Fn(f64) -> f64>, String> {
-    let phi = read_number(analysis, "metal_fraction_ahead_exact");
-    let Some(phi) = phi.ok().filter(|_| !c.geometry.is_window()) else {
+    let Ok(phi) = read_number(analysis, "metal_fraction_ahead_exact") else {
         return Ok(Box::new(|_| f64::NAN));
     };
     let waves = crate::stages::exact::waves::Waves::of(c, phi)?;
@@ -330,8 +329,15 @@ fn phase_velocities(
 }
 
 /// x-t diagram: mixture pressure and velocity over the impact's dense time series (the
-/// snapshots when the run recorded none).
-fn x_t(c: &PipelineConfig, src: &Sources, set: &ProfileSet, stem: &Path) -> Result<(), String> {
+/// snapshots when the run recorded none), with the front and the `reflection` bound
+/// drawn over it ([`x_t_curves`]).
+fn x_t(
+    c: &PipelineConfig,
+    src: &Sources,
+    set: &ProfileSet,
+    reflection: &dyn Fn(f64) -> f64,
+    stem: &Path,
+) -> Result<(), String> {
     let d = c.geometry.diameter;
     let dense = read_series(src.average)?;
     let (xt, what) = if dense.times.len() >= 2 {
@@ -339,7 +345,7 @@ fn x_t(c: &PipelineConfig, src: &Sources, set: &ProfileSet, stem: &Path) -> Resu
     } else {
         (set, format!("{} snapshots", set.times.len()))
     };
-    let curves = x_t_curves(c, src, &xt.times)?;
+    let curves = x_t_curves(c, src, &xt.times, reflection)?;
     let map = |title: &str, field: &str, scale: f64, colour_label: &str| Map {
         title: title.into(),
         x: xt.x.iter().map(|x| x / d).collect(),
@@ -380,7 +386,12 @@ const REFLECTION: (u8, u8, u8) = (230, 50, 50);
 /// and the earliest a wave reflected from a wall can be, as the analysis bounds it (red:
 /// the left wall's reflection running back at the fastest signal speed, and the time
 /// the transmitted shock reaches the right wall, after which everything may feel it).
-fn x_t_curves(c: &PipelineConfig, src: &Sources, times: &[f64]) -> Result<Vec<Curve>, String> {
+fn x_t_curves(
+    c: &PipelineConfig,
+    src: &Sources,
+    times: &[f64],
+    reflection: &dyn Fn(f64) -> f64,
+) -> Result<Vec<Curve>, String> {
     let d = c.geometry.diameter;
     let t = read_column(src.analysis, schema::SERIES_TIME.name)?;
     let x = read_column(src.analysis, schema::SERIES_FRONT.name)?;
@@ -389,7 +400,6 @@ fn x_t_curves(c: &PipelineConfig, src: &Sources, times: &[f64]) -> Result<Vec<Cu
         points: t.iter().zip(&x).map(|(t, x)| (x / d, t * 1e9)).collect(),
         colour: (255, 255, 255),
     }];
-    let reflection = reflection_bound(c, src.analysis)?;
     let points: Vec<(f64, f64)> = times
         .iter()
         .map(|&t| (reflection(t) / d, t * 1e9))
@@ -676,7 +686,7 @@ pub fn study_figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, Stri
 /// no snapshot saw the whole zone, the length at its reference snapshot (an open circle
 /// where that is a lower bound).
 fn grouped_lines(summary: &Summary, groups: &[LineGroup], threshold: &str) -> Vec<Series> {
-    let column = format!("relaxation_length_D_{threshold}");
+    let column = format!("{LENGTH_COLUMN}{threshold}");
     let mean = summary.column(&format!("{column}_mean"));
     let at_reference = summary.column(&column);
     let bound = summary.column(&format!("{column}_is_lower_bound"));
@@ -781,7 +791,7 @@ fn length_lines(
     threshold: &str,
     suffix: &str,
 ) -> Vec<Series> {
-    let column = format!("relaxation_length_D_{threshold}");
+    let column = format!("{LENGTH_COLUMN}{threshold}");
     let y = summary.column(&format!("{column}{suffix}"));
     let bound = summary.column(&format!("{column}_is_lower_bound"));
     let mut lines = vec![];

@@ -10,16 +10,16 @@ use crate::config::experiment::{Experiment, plain};
 use crate::engine::stage::Breakdown;
 use crate::engine::store::read_manifest;
 use crate::io::csv_table::{Cell, CsvTable};
-use crate::io::netcdf_file::{dimension_lengths, global_attributes, read_column, scalar_variables};
+use crate::io::netcdf_file::{self, dimension_lengths, global_attributes, scalar_variables};
 use crate::io::results::{Column, write_results};
 use crate::io::schema::{self, VarSpec};
+use std::path::{Path, PathBuf};
 
 /// The stem of a summary's relaxation-length columns: `relaxation_length_D_<threshold>`
 /// (the reference snapshot's length, in D), then `_is_lower_bound`, `_mean`, `_sd` and
 /// `_snapshots` after the threshold. In summary.nc they are variables on (run,
 /// threshold).
 pub const LENGTH_COLUMN: &str = "relaxation_length_D_";
-use std::path::{Path, PathBuf};
 
 /// Analysis results every summary carries, as (attribute stem, units); each gives a
 /// `_simulated` and an `_exact` column.
@@ -140,20 +140,15 @@ pub fn collect(exp: &Experiment, results: &[RunResult]) -> Result<Summary, Strin
                 .find(|(n, _)| n == name)
                 .map_or(f64::NAN, |(_, v)| *v)
         };
-        let by_threshold = |name: &str| read_column(&f.analysis, name);
-        let lengths = [
-            ("", by_threshold(schema::REFERENCE_RELAXATION_LENGTH.name)?),
-            (
-                "_is_lower_bound",
-                by_threshold(schema::REFERENCE_RELAXATION_LENGTH_AT_LEAST.name)?,
-            ),
-            ("_mean", by_threshold(schema::RELAXATION_LENGTH_MEAN.name)?),
-            ("_sd", by_threshold(schema::RELAXATION_LENGTH_SD.name)?),
-            (
-                "_snapshots",
-                by_threshold(schema::RELAXATION_LENGTH_SNAPSHOTS.name)?,
-            ),
-        ];
+        // The analysis' variables on `threshold`, under the summary's column suffixes.
+        let analysis = netcdf_file::open(&f.analysis)?;
+        let lengths: Vec<(&str, Vec<f64>)> = LENGTH_KINDS
+            .iter()
+            .map(|(suffix, name, _)| {
+                let column = netcdf_file::values(&analysis, &f.analysis, name)?;
+                Ok((*suffix, column))
+            })
+            .collect::<Result<_, String>>()?;
         let thresholds = &r.config.analysis.thresholds;
         // The reference snapshot's lengths first, the snapshot means after the cost.
         let length_columns = |suffixes: &[(&str, Vec<f64>)]| {
@@ -395,32 +390,33 @@ impl Summary {
     }
 }
 
-/// The relaxation-length columns after the threshold, and the summary.nc variable
-/// (on run, threshold) each becomes: (suffix, name, long_name).
+/// The relaxation-length columns after the threshold, and the analysis variable (on
+/// threshold) each is read from, which summary.nc writes on (run, threshold):
+/// (suffix, name, long_name there).
 const LENGTH_KINDS: [(&str, &str, &str); 5] = [
     (
         "",
-        "reference_relaxation_length",
+        schema::REFERENCE_RELAXATION_LENGTH.name,
         "relaxation length at the reference snapshot over the sphere diameter (L/D)",
     ),
     (
         "_is_lower_bound",
-        "reference_relaxation_length_is_lower_bound",
+        schema::REFERENCE_RELAXATION_LENGTH_AT_LEAST.name,
         "1 where the reference snapshot's relaxation length is only a lower bound",
     ),
     (
         "_mean",
-        "relaxation_length_mean",
+        schema::RELAXATION_LENGTH_MEAN.name,
         "mean relaxation length over the clean snapshots that see the whole zone, over the sphere diameter (L/D)",
     ),
     (
         "_sd",
-        "relaxation_length_sd",
+        schema::RELAXATION_LENGTH_SD.name,
         "standard deviation of those lengths over the sphere diameter",
     ),
     (
         "_snapshots",
-        "relaxation_length_snapshots",
+        schema::RELAXATION_LENGTH_SNAPSHOTS.name,
         "number of clean snapshots that see the whole zone",
     ),
 ];

@@ -330,13 +330,9 @@ impl<'a> Scene<'a> {
     }
 
     /// Whether a wave reflected from a wall may have reached anything within `behind`
-    /// of the front at time `t`. A window has no left wall: the far end of its water is
-    /// the piston, an outflow that sends back under 1 % of a wave (docs/window.md), so
-    /// the full box's wall reflection never arises in it; what leaves through the piston
-    /// is bounded apart, as the rear disturbance.
+    /// of the front at time `t` (a window has no left wall: [`Waves::left_wall`]).
     fn reflected(&self, t: f64, behind: f64) -> bool {
-        let right = t >= self.wall_reached_at || t >= self.waves.right_wall_time;
-        right || (!self.c.geometry.is_window() && self.waves.reflected(t, behind))
+        t >= self.wall_reached_at || self.waves.reflected(t, behind)
     }
 
     /// Each snapshot's front, zone, inclusion shapes and integrity, and its flag.

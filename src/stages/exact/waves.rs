@@ -47,6 +47,11 @@ pub struct Waves {
     pub signal_speed: f64,
     /// When the transmitted shock meets the right wall, s.
     pub right_wall_time: f64,
+    /// Whether the fluid ends at a wall that reflects the wall shock's waves back. A
+    /// window has none: the far end of its water is the piston, an outflow that sends
+    /// back under 1 % of a wave (docs/window.md); what leaves through it is bounded
+    /// apart, as the analysis' rear disturbance.
+    pub left_wall: bool,
 }
 
 impl Waves {
@@ -104,6 +109,7 @@ impl Waves {
             mixture_shock_speed: speed,
             signal_speed: fastest + t.u_contact.abs(),
             right_wall_time,
+            left_wall: !g.is_window(),
         })
     }
 
@@ -127,8 +133,12 @@ impl Waves {
 
     /// The furthest a wave reflected at the left wall can have come by time `t`: the
     /// reflection leaves the contact when the shock crosses it, runs to the wall and
-    /// back, at the bound [`Self::signal_speed`]. None before it has left the wall.
+    /// back, at the bound [`Self::signal_speed`]. None before it has left the wall, and
+    /// without a left wall (a window).
     pub fn left_reflection_position(&self, t: f64) -> Option<f64> {
+        if !self.left_wall {
+            return None;
+        }
         let s = self.signal_speed;
         let at_wall =
             self.contact_time + (self.contact_position(self.contact_time) + self.fluid_length) / s;
