@@ -28,8 +28,13 @@ const THROUGHPUT: [[f64; 2]; 2] = [[2.8e5, 5.0e5], [1.8e5, 3.3e5]];
 
 /// The leapfrog's particle-steps per second over SSP-RK2's in the full box (one rate
 /// evaluation a step instead of two; the same benchmark measured 1.46-2.08 at 1 M
-/// particles, the lower end here). A window evaluates afresh every step: 1.
+/// particles, the lower end here).
 const LEAPFROG_SPEEDUP: f64 = 1.45;
+
+/// The same in a window, which evaluates afresh wherever it lets particles in or out
+/// (about 1.07 evaluations a step; the paper's window to 6 ns after the contact ran
+/// 1.74 times faster than with SSP-RK2, docs/benchmarks.md).
+const WINDOW_LEAPFROG_SPEEDUP: f64 = 1.7;
 
 /// The leapfrog's carried rates, bytes a particle in 3D.
 const CARRIED_BYTES: f64 = 40.0;
@@ -161,10 +166,10 @@ pub fn estimate(c: &PipelineConfig, threads: usize) -> Result<Estimate, String> 
         1.0
     };
     let leapfrog = i.scheme.integrator == IntegratorName::Leapfrog;
-    let speedup = if leapfrog && g.window.is_none() {
-        LEAPFROG_SPEEDUP
-    } else {
-        1.0
+    let speedup = match (leapfrog, g.window.is_some()) {
+        (false, _) => 1.0,
+        (true, false) => LEAPFROG_SPEEDUP,
+        (true, true) => WINDOW_LEAPFROG_SPEEDUP,
     };
     let rate = match threads {
         0 | 1 => THROUGHPUT[order][0],

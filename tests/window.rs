@@ -17,7 +17,8 @@
 //! - The books: the totals after every step equal those at the start plus the walls'
 //!   impulse and work and what entered, less what left, to round-off.
 //! - A window run killed after a checkpoint resumes to the same bytes, and 1 and 2
-//!   threads give the same bytes.
+//!   threads give the same bytes, with SSP-RK2 and with the leapfrog.
+//! - The leapfrog in a window evaluates about once a step and agrees with SSP-RK2.
 
 mod common;
 
@@ -35,6 +36,7 @@ struct Outputs {
     impact: PathBuf,
     average: PathBuf,
     analysis: PathBuf,
+    stderr: String,
 }
 
 /// Write `yaml` into a fresh folder and `mesoshock run` it there with `threads`.
@@ -47,6 +49,7 @@ fn run(yaml: &str, threads: u32) -> Outputs {
         impact: printed_output(dir.path(), &stdout, "impact"),
         average: printed_output(dir.path(), &stdout, "average"),
         analysis: printed_output(dir.path(), &stdout, "analysis"),
+        stderr,
         _dir: dir,
     }
 }
@@ -475,6 +478,76 @@ fn a_buffer_cuts_the_suspension_with_little_sent_back() {
     }
 }
 
+/// `yaml` with the kick-drift-kick leapfrog in place of SSP-RK2.
+fn with_leapfrog(yaml: &str) -> String {
+    let leapfrog = yaml.replace(
+        "    energy: centred\n",
+        "    energy: centred\n    integrator: leapfrog\n",
+    );
+    assert_ne!(leapfrog, yaml, "the scene names its scheme");
+    leapfrog
+}
+
+/// Rate evaluations per step of a run (from its note and its history).
+fn evaluations_per_step(o: &Outputs) -> f64 {
+    let evaluations: f64 = o
+        .stderr
+        .lines()
+        .find_map(|l| {
+            l.split(" of ")
+                .nth(1)?
+                .strip_suffix(" evaluations")?
+                .parse()
+                .ok()
+        })
+        .expect("the impact notes its evaluations");
+    let steps = read_history(&o.impact).unwrap().len() / 8;
+    evaluations / steps as f64
+}
+
+/// The leapfrog in a window: each step's end sets the next step's boundaries (the
+/// piston's velocity, the buffer's hold) before its one evaluation, so the rates it
+/// ends with start the next step there too. On the 1.5 D column that cuts into
+/// buffers from about 2 ns after the contact, against SSP-RK2: under 1.2 evaluations
+/// a step (a fresh one only where the window lets particles in or out), and the
+/// pressure and velocity within the bound the buffer's own disturbance is held to
+/// (a_buffer_cuts_the_suspension_with_little_sent_back) at every snapshot; the
+/// measured numbers are in docs/method.md, "Time integration".
+#[test]
+fn leapfrog_window_agrees_with_ssp_rk2_at_one_evaluation_a_step() {
+    const SNAPSHOTS: &str = "[1.0e-9, 2.0e-9, 3.0e-9, 4.0e-9, 5.0e-9]";
+    let rk2 = run(&suspension_window(8e-6, "buffer", SNAPSHOTS, ""), 2);
+    let leapfrog = run(
+        &with_leapfrog(&suspension_window(8e-6, "buffer", SNAPSHOTS, "")),
+        2,
+    );
+    let rows = read_rows(&leapfrog.impact).unwrap();
+    assert!(
+        rows[rows.len() - WINDOW_COLS + BUFFER_COL].is_finite(),
+        "the leapfrog window cut into a buffer"
+    );
+    let (per_step_rk2, per_step) = (evaluations_per_step(&rk2), evaluations_per_step(&leapfrog));
+    println!("evaluations a step: SSP-RK2 {per_step_rk2:.3}, leapfrog {per_step:.3}");
+    assert!((per_step_rk2 - 2.0).abs() < 1e-9, "{per_step_rk2}");
+    assert!(
+        per_step < 1.2,
+        "the leapfrog evaluates {per_step} times a step"
+    );
+    let d = cut_against_whole(&leapfrog, &rk2);
+    for (k, (p, u)) in d.iter().enumerate() {
+        println!(
+            "snapshot {k}: pressure {:.2} %, velocity {:.2} %",
+            100.0 * p,
+            100.0 * u
+        );
+        assert!(
+            *p < 0.015 && *u < 0.015,
+            "leapfrog against SSP-RK2 at snapshot {k}: {p} (P), {u} (u)"
+        );
+    }
+    books_balance(&leapfrog.impact);
+}
+
 /// A small 3D window of gold spheres (a 1.5 D column at 4 per D, phi 0.3, the
 /// settings of experiments/paper.yaml) with frequent checkpoints; it cuts into a
 /// buffer 10 D behind the front, past the relaxation zone, from about 3.2 ns after the
@@ -492,13 +565,24 @@ fn small_3d_window() -> String {
 /// an uninterrupted 2-thread run (so threads and the resume both leave them alone).
 #[test]
 fn window_resumes_to_the_same_bytes_whatever_the_threads() {
-    let whole = run(&small_3d_window(), 2);
+    resumes_to_the_same_bytes(&small_3d_window());
+}
+
+/// The same with the leapfrog, whose checkpoints also hold the rates and the
+/// boundaries its last step set for the next.
+#[test]
+fn leapfrog_window_resumes_to_the_same_bytes_whatever_the_threads() {
+    resumes_to_the_same_bytes(&with_leapfrog(&small_3d_window()));
+}
+
+fn resumes_to_the_same_bytes(yaml: &str) {
+    let whole = run(yaml, 2);
     books_balance(&whole.impact);
     let bytes = |p: &Path| std::fs::read(p).unwrap();
 
     // Killed once a checkpoint past the buffer's first cuts is on disk, then run again.
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("pipeline.yaml"), small_3d_window()).unwrap();
+    std::fs::write(dir.path().join("pipeline.yaml"), yaml).unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_mesoshock"))
         .args(["run", "--threads", "2"])
         .current_dir(dir.path())

@@ -175,6 +175,22 @@ pub const WINDOW_IDENTITY: VarSpec<'static> = VarSpec {
     long_name: "identity of each particle in the window: its index on the particle axis of the impact output",
 };
 
+/// The velocity a leapfrog step's end set a window's piston, or its buffer's edge, to
+/// move at over the next step (impact checkpoints of a leapfrog window).
+pub const WINDOW_NEXT_VELOCITY: VarSpec<'static> = VarSpec {
+    name: "window_next_velocity",
+    units: "m s-1",
+    long_name: "x velocity of the window's piston or buffer edge over the step after the checkpoint, as the last step's end set it",
+};
+
+/// The pressure a leapfrog step's end set a window's buffer edge to be held at over
+/// the next step (NaN while the piston stands).
+pub const WINDOW_NEXT_PRESSURE: VarSpec<'static> = VarSpec {
+    name: "window_next_pressure",
+    units: "Pa",
+    long_name: "pressure the window's buffer edge is held at over the step after the checkpoint, as the last step's end set it (NaN while the piston stands)",
+};
+
 /// The rates a leapfrog step ended with, which start the next (impact checkpoints
 /// only), one row per particle.
 pub const CARRIED_RATES: VarSpec<'static> = VarSpec {

@@ -50,6 +50,9 @@ pub enum Failure {
     },
     /// The neighbour search could not be set up (e.g. a periodic axis shorter than two supports).
     Neighbours(String),
+    /// The boundaries a caller moves inside a step ([`super::solver::StepEnd`])
+    /// could not be set for where the step ends.
+    Boundary(String),
 }
 
 impl Failure {
@@ -63,6 +66,7 @@ impl Failure {
             Failure::ThroughWall { .. } => "through_wall",
             Failure::TimeStepCollapse { .. } => "time_step_collapse",
             Failure::Neighbours(_) => "neighbours",
+            Failure::Boundary(_) => "boundary",
         }
     }
 }
@@ -88,6 +92,7 @@ impl fmt::Display for Failure {
                 "time step collapsed to {dt:.3e} s, below the floor {floor:.3e} s (limited by {limiter})"
             ),
             Failure::Neighbours(msg) => write!(f, "neighbour search: {msg}"),
+            Failure::Boundary(msg) => write!(f, "boundary: {msg}"),
         }
     }
 }

@@ -177,6 +177,25 @@ impl<const D: usize> Carried<D> {
     }
 }
 
+/// What a caller whose boundaries move between steps (a window's piston, the buffer
+/// it holds) does inside a leapfrog step, so the rates the step ends with, which start
+/// the next step, see the boundaries that step will start from: called with the
+/// step's predicted state (positions where the step ends, velocity, density and energy
+/// predicted) just before its one evaluation, it may set the particles it holds and
+/// the walls of `domain` for the step's end. The state it sets is what the evaluation
+/// sees; the corrector then updates every particle from the step's start as usual, and
+/// the caller puts its held particles back after the step.
+pub trait StepEnd<const D: usize> {
+    /// Make the boundaries ready for the end of the step from `t0` to `t0 + dt`.
+    fn before_end_evaluation(
+        &mut self,
+        predicted: &mut State<D>,
+        domain: &mut Domain<D>,
+        t0: f64,
+        dt: f64,
+    ) -> Result<(), String>;
+}
+
 /// Saved stage-start state (RK2).
 #[derive(Debug, Default)]
 struct Saved<const D: usize> {
@@ -243,7 +262,8 @@ impl<const D: usize> Solver<D> {
     }
 
     fn locate(&self, state: &State<D>, (particle, failure): ParticleFailure) -> PhysicsError {
-        let known = particle < state.particles.len() && !matches!(failure, Failure::Neighbours(_));
+        let known = particle < state.particles.len()
+            && !matches!(failure, Failure::Neighbours(_) | Failure::Boundary(_));
         PhysicsError {
             step: state.step + 1,
             time: state.t,
@@ -307,6 +327,17 @@ impl<const D: usize> Solver<D> {
         state: &mut State<D>,
         t_limit: f64,
     ) -> Result<StepReport<D>, PhysicsError> {
+        self.step_with(state, t_limit, None)
+    }
+
+    /// [`Self::step`], with `end` setting the boundaries where a leapfrog step ends
+    /// before its one evaluation ([`StepEnd`]; the other integrators never call it).
+    pub fn step_with(
+        &mut self,
+        state: &mut State<D>,
+        t_limit: f64,
+        end: Option<&mut dyn StepEnd<D>>,
+    ) -> Result<StepReport<D>, PhysicsError> {
         let t0 = state.t;
         let s0 = match self.take_carried(state) {
             Some(c) => {
@@ -348,6 +379,15 @@ impl<const D: usize> Solver<D> {
                 let start_rates =
                     std::mem::replace(&mut self.rates, std::mem::take(&mut self.spare));
                 leapfrog_predict(state, &start_rates, dt);
+                if let Some(end) = end
+                    && let Err(msg) = end.before_end_evaluation(state, &mut self.domain, t0, dt)
+                {
+                    self.restore(state);
+                    self.rates = start_rates;
+                    let mut e = self.locate(state, (0, Failure::Boundary(msg)));
+                    e.time = t0;
+                    return Err(e);
+                }
                 let s1 = self.evaluate_trial(state, t0, t0 + dt)?;
                 self.trapezoid_correct(state, &start_rates, dt);
                 self.carried = Some(Carried {

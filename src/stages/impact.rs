@@ -41,7 +41,7 @@ use crate::sph::scheme::{
     ContactConfig, ContactSph, EnergySplit, Limiter, MonaghanConfig, MonaghanForm, MonaghanSph,
     Order, Scheme,
 };
-use crate::sph::solver::{Carried, Integrator, Observer, Outcome, Solver, StepReport};
+use crate::sph::solver::{Carried, Integrator, Observer, Outcome, Solver, StepEnd, StepReport};
 use crate::sph::timestep::TimeStepRule;
 use std::fs;
 use std::ops::ControlFlow;
@@ -75,6 +75,9 @@ struct Recorder<'a, const D: usize> {
     /// The leapfrog's carried rates as columns ([`Carried::to_columns`]), set before a
     /// step that writes a checkpoint.
     carried: Option<(Vec<f64>, Vec<f64>)>,
+    /// A leapfrog window's boundaries for the next step ([`Window::next_step`]), set
+    /// with `carried`.
+    window_next: Option<[f64; 2]>,
     /// The centres of the time series' bins, which the output's `series_x` holds.
     series_x: Vec<f64>,
 }
@@ -153,6 +156,16 @@ impl<const D: usize> Recorder<'_, D> {
                     Carried::<D>::SUMMARY_LEN,
                 )],
                 data: summary,
+            });
+        }
+        if let Some(next) = &self.window_next {
+            tables.push(Table {
+                row_dim: "window_next_step",
+                columns: vec![
+                    TableColumn::scalar(schema::WINDOW_NEXT_VELOCITY),
+                    TableColumn::scalar(schema::WINDOW_NEXT_PRESSURE),
+                ],
+                data: next,
             });
         }
         tables
@@ -353,6 +366,8 @@ struct Checkpoint<const D: usize> {
     history: Vec<f64>,
     series: Vec<f64>,
     window: Option<(Vec<f64>, Vec<f64>)>,
+    /// A leapfrog window's boundaries for the next step, where its last step set them.
+    window_next: Option<[f64; 2]>,
     carried: Option<Carried<D>>,
 }
 
@@ -391,6 +406,14 @@ fn newest_checkpoint<const D: usize>(
         } else {
             None
         };
+        // Only a leapfrog window whose last step set the next one's boundaries has them.
+        let window_next = match (
+            read_column(&nc, schema::WINDOW_NEXT_VELOCITY.name),
+            read_column(&nc, schema::WINDOW_NEXT_PRESSURE.name),
+        ) {
+            (Ok(v), Ok(p)) if v.len() == 1 && p.len() == 1 => Some([v[0], p[0]]),
+            _ => None,
+        };
         let carried = if leapfrog {
             let rates = read_column(&nc, schema::CARRIED_RATES.name).ok()?;
             let summary = read_column(&nc, schema::CARRIED_SUMMARY.name).ok()?;
@@ -407,6 +430,7 @@ fn newest_checkpoint<const D: usize>(
             history,
             series,
             window,
+            window_next,
             carried,
         })
     })
@@ -427,12 +451,15 @@ fn advance<const D: usize>(
                 recorder.order = x_order(state);
             }
             // The window moves its boundaries between steps (the piston's velocity,
-            // the buffer's held state) nearly every step: rates carried across that
-            // change put a 2 D column's pressure low (measured in docs/method.md), so a
-            // leapfrog step in a window starts from a fresh evaluation.
-            solver.discard_carried();
+            // the buffer's held state): a leapfrog step's end sets them for the next
+            // step before its evaluation, so the rates it carries hold, unless the
+            // window then let particles in or out or cut (docs/method.md).
+            if !w.kept_boundaries() {
+                solver.discard_carried();
+            }
         }
-        let report = match solver.step(state, target) {
+        let end = recorder.window.as_mut().map(|w| w as &mut dyn StepEnd<D>);
+        let report = match solver.step_with(state, target, end) {
             Ok(r) => r,
             Err(e) => return Ok(Err(e)),
         };
@@ -443,6 +470,11 @@ fn advance<const D: usize>(
         if let Some(w) = recorder.window.as_mut() {
             w.stepped(state, report.dt);
         }
+        recorder.window_next = recorder
+            .window
+            .as_ref()
+            .and_then(Window::next_step)
+            .filter(|_| recorder.checkpoint_due(state.t));
         if recorder.after_step(state, &report).is_break() {
             return Ok(Ok(Outcome::Stopped));
         }
@@ -504,12 +536,6 @@ impl ImpactStage {
             false => None,
         };
         let leapfrog = p.scheme.integrator == IntegratorName::Leapfrog;
-        if leapfrog && window.is_some() {
-            note!(
-                "impact: the leapfrog evaluates the rates twice a step in a window, as SSP-RK2 \
-                 does (its boundaries move between steps)"
-            );
-        }
         let mut carried = None;
         let (mut state, history, series) =
             match newest_checkpoint::<D>(work, window.is_some(), leapfrog) {
@@ -521,6 +547,9 @@ impl ImpactStage {
                     );
                     if let (Some(w), Some((rows, ids))) = (window.as_mut(), c.window) {
                         w.resume(rows, ids)?;
+                        if let Some(next) = c.window_next.filter(|_| leapfrog) {
+                            w.resume_next_step(next);
+                        }
                     }
                     carried = c.carried;
                     (c.state, c.history, c.series)
@@ -617,6 +646,7 @@ impl ImpactStage {
             crossed: None,
             window,
             carried: None,
+            window_next: None,
             series_x: bins_centres,
         };
         for (k, &target) in targets.iter().enumerate() {
@@ -711,6 +741,12 @@ impl Stage for ImpactStage {
             .is_some_and(|w| w.outflow == Outflow::Buffer);
         if let (true, serde_yaml::Value::Mapping(m)) = (buffered, &mut params) {
             m.insert("buffer_revision".into(), window::BUFFER_REVISION.into());
+        }
+        // The same for how a leapfrog step moves a window's boundaries.
+        let leapfrog_window = self.config.geometry.window.is_some()
+            && self.params.scheme.integrator == IntegratorName::Leapfrog;
+        if let (true, serde_yaml::Value::Mapping(m)) = (leapfrog_window, &mut params) {
+            m.insert("leapfrog_revision".into(), window::LEAPFROG_REVISION.into());
         }
         params
     }

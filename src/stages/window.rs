@@ -50,6 +50,7 @@ use crate::physics::mixture::{contact_time, shock_from_state};
 use crate::sph::Vector;
 use crate::sph::domain::{Axis, Domain, Wall};
 use crate::sph::particles::{Particles, State};
+use crate::sph::solver::StepEnd;
 use std::path::Path;
 
 /// Columns of one window row, in order: t (s), piston position (m), piston velocity
@@ -202,6 +203,13 @@ const DISTURBED: f64 = 1e-3;
 ///    pressure; into the same material the edge's answer goes on across the cut.
 /// 3: into a mixture, the cut material's own mean state again (2 drifted).
 pub const BUFFER_REVISION: u32 = 3;
+
+/// How a leapfrog step moves a window's boundaries, in the keys of leapfrog window
+/// scenes: one line per revision, the history in CHANGELOG.md.
+/// 1: each step's end sets the next step's piston velocity or buffer hold before its
+///    one evaluation, which sees their mean with this step's (the rates it ends with
+///    start the next step); before, every step started from a fresh evaluation.
+pub const LEAPFROG_REVISION: u32 = 1;
 
 /// A cut into a buffer waits until the layer means of x velocity where it would cut
 /// lie within this share of v0 of each other (the analysis' finest slip threshold).
@@ -360,12 +368,23 @@ const BUFFER_SUPPORTS: f64 = 2.0;
 
 /// A buffer particle as it was held at the start of a step: where its step puts it
 /// back, whatever the step's rates did to it.
+#[derive(Clone, Copy, Debug)]
 struct Held<const D: usize> {
     i: usize,
     x: Vector<D>,
     v: Vector<D>,
     rho: f64,
     e_tot: f64,
+}
+
+/// What a leapfrog step's end set for the step after it ([`StepEnd`]): the velocity
+/// the piston or the buffer's edge moves at, the pressure the edge is held at (NaN
+/// while the piston stands), and the buffer's particles as held.
+#[derive(Clone, Debug)]
+struct NextStep<const D: usize> {
+    velocity: f64,
+    pressure: f64,
+    held: Vec<Held<D>>,
 }
 
 /// The window's own state beside the particles.
@@ -388,6 +407,13 @@ pub struct Window<const D: usize> {
     buffer: Option<Buffer>,
     /// The buffer's particles as held at the start of the step under way.
     held: Vec<Held<D>>,
+    /// Set by a leapfrog step's end for the step after it, until that step's `stepped`.
+    next: Option<NextStep<D>>,
+    /// Whether the step about to start has its boundaries from the last step's end
+    /// (so the rates that step ended with hold for it), until its `prepare`.
+    ready: bool,
+    /// Whether the last `prepare` kept those boundaries and changed no particle.
+    kept: bool,
     /// The first lattice layer not yet in the window.
     pub next_layer: usize,
     /// The medium the piston stands for.
@@ -433,6 +459,9 @@ impl<const D: usize> Window<D> {
             piston: (f64::NAN, 0.0),
             buffer: None,
             held: Vec::new(),
+            next: None,
+            ready: false,
+            kept: false,
             beyond: Beyond::Acoustic {
                 p: 0.0,
                 u: 0.0,
@@ -540,23 +569,35 @@ impl<const D: usize> Window<D> {
     /// Make the window ready for the step that starts at `state`: let layers in and
     /// material out as the front requires, set the piston's velocity, and put both
     /// walls into `domain`. Returns whether particles entered or left.
+    ///
+    /// After a leapfrog step that set the boundaries for this one ([`StepEnd`]), they
+    /// are kept unless a cut moves them; [`Self::kept_boundaries`] then says whether
+    /// the rates that step ended with hold for this one.
     pub fn prepare(
         &mut self,
         state: &mut State<D>,
         domain: &mut Domain<D>,
     ) -> Result<bool, String> {
         let t = state.t;
+        let ready = std::mem::take(&mut self.ready);
         let mut changed = false;
+        let mut cut = false;
         if let Some(front) = self.front(&state.particles) {
             changed |= self.let_in(state, front + self.params.ahead)?;
-            changed |= self.let_out(state, front)?;
+            cut = self.let_out(state, front)?;
+            changed |= cut;
         }
+        let keep = ready && !cut;
         let lo = if let Some(buffer) = self.buffer {
-            self.hold_buffer(state, buffer)?;
+            if keep {
+                self.held = self.held_as_they_are(&state.particles);
+            } else {
+                self.hold_buffer(state, buffer)?;
+            }
             None
         } else {
             changed |= self.let_through(state);
-            if let Some(layer) = self.layer_at_piston(&state.particles)? {
+            if !keep && let Some(layer) = self.layer_at_piston(&state.particles, self.piston.0)? {
                 self.piston.1 = self
                     .beyond
                     .velocity([&self.fluid, &self.metal], layer.drive)?;
@@ -574,7 +615,59 @@ impl<const D: usize> Window<D> {
                 velocity: -self.v0,
             }),
         };
+        self.kept = keep && !changed;
         Ok(changed)
+    }
+
+    /// Whether the last [`Self::prepare`] kept the boundaries a leapfrog step's end set
+    /// and changed no particle: then the rates that step ended with hold for the step
+    /// about to start.
+    pub fn kept_boundaries(&self) -> bool {
+        self.kept
+    }
+
+    /// The pressure the piston, or the buffer's edge, at `edge` (m) answers: that of
+    /// the first layer next to it (None where there is none).
+    fn edge_drive(&self, p: &Particles<D>, edge: f64) -> Result<Option<f64>, String> {
+        let layer = match self.buffer {
+            Some(_) => self.mean_state(p, edge, |x| x >= edge && x < edge + self.reach)?,
+            None => self.layer_at_piston(p, edge)?,
+        };
+        Ok(layer.map(|l| l.drive))
+    }
+
+    /// The buffer's particles (those below the edge) as they are, as held.
+    fn held_as_they_are(&self, p: &Particles<D>) -> Vec<Held<D>> {
+        (0..p.len())
+            .filter(|&i| p.x[i][0] < self.piston.0)
+            .map(|i| Held {
+                i,
+                x: p.x[i],
+                v: p.v[i],
+                rho: p.rho[i],
+                e_tot: p.e_tot[i],
+            })
+            .collect()
+    }
+
+    /// What a checkpoint needs to resume a leapfrog window between steps: the
+    /// velocity and edge pressure the last step's end set for the next (None unless
+    /// it set them).
+    pub fn next_step(&self) -> Option<[f64; 2]> {
+        self.ready.then(|| {
+            let pressure = self.buffer.map_or(f64::NAN, |b| b.pressure);
+            [self.piston.1, pressure]
+        })
+    }
+
+    /// Resume between two leapfrog steps with what [`Self::next_step`] gave (after
+    /// [`Self::resume`]).
+    pub fn resume_next_step(&mut self, next: [f64; 2]) {
+        self.piston.1 = next[0];
+        if let Some(b) = self.buffer.as_mut() {
+            b.pressure = next[1];
+        }
+        self.ready = true;
     }
 
     /// Let in the lattice layers that lie below `need` (m) at the state's time, each
@@ -660,7 +753,7 @@ impl<const D: usize> Window<D> {
         let keep: Vec<bool> = p.x.iter().map(|x| x[0] >= piston + 0.3 * gap).collect();
         self.remove(p, &keep);
         self.piston.0 = piston;
-        if let Some(layer) = self.layer_at_piston(p)? {
+        if let Some(layer) = self.layer_at_piston(p, piston)? {
             self.beyond = self.beyond_of(&layer)?;
         }
         Ok(true)
@@ -737,17 +830,18 @@ impl<const D: usize> Window<D> {
         });
     }
 
-    /// The mean state of the particles within the kernel's reach of the piston (None
-    /// when there are none).
-    fn layer_at_piston(&self, p: &Particles<D>) -> Result<Option<Layer>, String> {
-        self.mean_state(p, |x| x < self.piston.0 + self.reach)
+    /// The mean state of the particles within the kernel's reach of the piston at
+    /// `piston` (m; None when there are none).
+    fn layer_at_piston(&self, p: &Particles<D>, piston: f64) -> Result<Option<Layer>, String> {
+        self.mean_state(p, piston, |x| x < piston + self.reach)
     }
 
     /// The mean state of the particles whose x satisfies `among` (None when there are
-    /// none); its drive is that of the layer of them next to the piston.
+    /// none); its drive is that of the layer of them next to the piston at `piston` (m).
     fn mean_state(
         &self,
         p: &Particles<D>,
+        piston: f64,
         among: impl Fn(f64) -> bool,
     ) -> Result<Option<Layer>, String> {
         let materials = [&self.fluid, &self.metal];
@@ -779,7 +873,7 @@ impl<const D: usize> Window<D> {
             momentum += p.m[i] * p.v[i][0];
             compliance += v / (p.rho[i] * s.c * s.c);
             // The weight of the particle's pair with its own image.
-            if p.x[i][0] - self.piston.0 < first_layer {
+            if p.x[i][0] - piston < first_layer {
                 weights += v;
                 weighted_p += v * s.p;
             }
@@ -812,20 +906,38 @@ impl<const D: usize> Window<D> {
     /// After a step of `dt` that ended at `state`: put the buffer where its own
     /// motion takes it, as held (booking what that changes as having entered), move
     /// the piston on and book the row.
+    ///
+    /// After a leapfrog step whose end set the next step's boundaries ([`StepEnd`]),
+    /// the buffer is put where that set it instead (already where the step ends), and
+    /// the piston's or edge's new velocity and pressure take over once the row is
+    /// booked.
     pub fn stepped(&mut self, state: &mut State<D>, dt: f64) {
+        let next = self.next.take();
+        let (held, drift) = match &next {
+            Some(n) => (n.held.clone(), 0.0),
+            None => (std::mem::take(&mut self.held), dt),
+        };
         let p = &mut state.particles;
-        for h in self.held.drain(..) {
+        for h in held {
             let i = h.i;
             self.books.entered[1] += p.m[i] * (h.v[0] - p.v[i][0]);
             self.books.entered[2] += p.m[i] * (h.e_tot - p.e_tot[i]);
             p.x[i] = h.x;
-            p.x[i][0] += h.v[0] * dt;
+            p.x[i][0] += h.v[0] * drift;
             p.v[i] = h.v;
             p.rho[i] = h.rho;
             p.e_tot[i] = h.e_tot;
         }
         self.piston.0 += self.piston.1 * dt;
         self.record(state);
+        if let Some(n) = next {
+            self.piston.1 = n.velocity;
+            if let Some(b) = self.buffer.as_mut() {
+                b.pressure = n.pressure;
+            }
+            self.held = n.held;
+            self.ready = true;
+        }
     }
 
     /// Cut at `cut` (m) into a buffer [`BUFFER_SUPPORTS`] kernel supports deep: what
@@ -837,7 +949,7 @@ impl<const D: usize> Window<D> {
         let keep: Vec<bool> = p.x.iter().map(|x| x[0] >= cut - depth).collect();
         self.remove(p, &keep);
         self.piston.0 = cut;
-        let Some(layer) = self.mean_state(p, |x| x < cut)? else {
+        let Some(layer) = self.mean_state(p, cut, |x| x < cut)? else {
             return Err(format!(
                 "window: nothing lies within {depth:e} m below the cut at {cut:e} m"
             ));
@@ -902,13 +1014,44 @@ impl<const D: usize> Window<D> {
     /// as having entered.
     fn hold_buffer(&mut self, state: &mut State<D>, buffer: Buffer) -> Result<(), String> {
         let edge = self.piston.0;
-        let c = buffer.wave_speed;
-        let p = &mut state.particles;
         let interior = |x: f64| x >= edge && x < edge + self.reach;
-        let drive = match self.mean_state(p, interior)? {
+        let drive = match self.mean_state(&state.particles, edge, interior)? {
             Some(layer) => layer.drive,
             None => buffer.pressure,
         };
+        let (u, held) = self.buffer_hold(&state.particles, buffer, (edge, state.t), drive, None)?;
+        let p = &mut state.particles;
+        for h in &held {
+            let i = h.i;
+            self.books.entered[1] += p.m[i] * h.v[0] - p.m[i] * p.v[i][0];
+            self.books.entered[2] += p.m[i] * h.e_tot - p.m[i] * p.e_tot[i];
+            p.v[i] = h.v;
+            p.rho[i] = h.rho;
+            p.e_tot[i] = h.e_tot;
+        }
+        self.held = held;
+        self.buffer = Some(Buffer {
+            pressure: drive,
+            ..buffer
+        });
+        self.piston.1 = u;
+        Ok(())
+    }
+
+    /// How [`Self::hold_buffer`] holds the buffer of `p` for a step that starts at time
+    /// t with the edge at x, `(x, t)`, held at pressure `drive`: the edge's velocity and
+    /// each buffer particle's held state (its position as it is). `in_step` is the step
+    /// under way when the rows do not yet hold it (its start time, edge pressure and
+    /// velocity).
+    fn buffer_hold(
+        &self,
+        p: &Particles<D>,
+        buffer: Buffer,
+        (edge, t): (f64, f64),
+        drive: f64,
+        in_step: Option<(f64, f64, f64)>,
+    ) -> Result<(f64, Vec<Held<D>>), String> {
+        let c = buffer.wave_speed;
         let u = self.beyond.velocity([&self.fluid, &self.metal], drive)?;
         // What the edge was held at since the cut (each step's start time, pressure and
         // velocity), and now; before it, the state its delay line starts from.
@@ -916,7 +1059,7 @@ impl<const D: usize> Window<D> {
         // Only as far back as the deepest particle's delay (with a margin) is needed.
         let row = |r: usize| &self.rows[r * WINDOW_COLS..(r + 1) * WINDOW_COLS];
         let sample = |r: usize| (row(r - 1)[0], row(r)[BUFFER_COL], row(r)[2]);
-        let horizon = state.t - 4.0 * self.reach / c;
+        let horizon = t - 4.0 * self.reach / c;
         let mut start = self.rows.len() / WINDOW_COLS;
         while start > 1 && sample(start - 1).0 >= buffer.cut_time {
             start -= 1;
@@ -926,8 +1069,9 @@ impl<const D: usize> Window<D> {
         }
         let mut trace: Vec<(f64, f64, f64)> =
             (start..self.rows.len() / WINDOW_COLS).map(sample).collect();
+        trace.extend(in_step);
         let t_prev = trace.last().map_or(f64::NEG_INFINITY, |s| s.0);
-        trace.push((state.t, drive, u));
+        trace.push((t, drive, u));
         let at = |tau: f64| -> (f64, f64) {
             let k = trace.partition_point(|s| s.0 <= tau);
             if k == 0 {
@@ -943,42 +1087,35 @@ impl<const D: usize> Window<D> {
             }
         };
         let materials = [&self.fluid, &self.metal];
-        self.held.clear();
+        let mut held = Vec::new();
         for i in (0..p.len()).filter(|&i| p.x[i][0] < edge) {
             let delay = (edge - p.x[i][0]) / c;
-            let (p1, u1) = at(state.t - delay);
+            let (p1, u1) = at(t - delay);
             let (p0, u0) = at(t_prev - delay);
             let (dp, du) = (p1 - p0, u1 - u0);
-            let (m_before, e_before) = (p.m[i] * p.v[i][0], p.m[i] * p.e_tot[i]);
             let mut e = p.internal_energy(i);
+            let mut rho = p.rho[i];
             if dp != 0.0 {
                 let m = materials[usize::from(p.material[i]).min(1)];
                 let s = m
                     .eos
-                    .state(p.rho[i], e)
+                    .state(rho, e)
                     .map_err(|err| format!("window: buffer particle {i} ({}): {err:?}", m.name))?;
                 let drho = dp / (s.c * s.c);
-                e += s.p / (p.rho[i] * p.rho[i]) * drho;
-                p.rho[i] += drho;
+                e += s.p / (rho * rho) * drho;
+                rho += drho;
             }
-            p.v[i][0] += du;
-            p.e_tot[i] = e + 0.5 * p.v[i].norm_squared();
-            self.books.entered[1] += p.m[i] * p.v[i][0] - m_before;
-            self.books.entered[2] += p.m[i] * p.e_tot[i] - e_before;
-            self.held.push(Held {
+            let mut v = p.v[i];
+            v[0] += du;
+            held.push(Held {
                 i,
                 x: p.x[i],
-                v: p.v[i],
-                rho: p.rho[i],
-                e_tot: p.e_tot[i],
+                v,
+                rho,
+                e_tot: e + 0.5 * v.norm_squared(),
             });
         }
-        self.buffer = Some(Buffer {
-            pressure: drive,
-            ..buffer
-        });
-        self.piston.1 = u;
-        Ok(())
+        Ok((u, held))
     }
 
     /// The window's low edge where a buffer stands behind it: the particles below it
@@ -1033,6 +1170,86 @@ impl<const D: usize> Window<D> {
             ],
             None => [f64::NAN; 5],
         });
+    }
+}
+
+/// A leapfrog step's end in a window: the buffer put back where its own motion takes
+/// it (the predictor moved it by the rates, which it does not follow), then the
+/// buffer held, or the piston's velocity set, for the step after this one, from the
+/// predicted state where this one ends. The evaluation there gives both this step's
+/// end rates and the next step's start rates, so it sees the mean of the two steps'
+/// boundaries (the buffer's states, the piston's velocity): each step's two rates
+/// then see its own on average. Nothing is booked here: the corrector updates every
+/// particle from the step's start, and [`Window::stepped`] puts the buffer back to
+/// what this held, booking that.
+impl<const D: usize> StepEnd<D> for Window<D> {
+    fn before_end_evaluation(
+        &mut self,
+        predicted: &mut State<D>,
+        domain: &mut Domain<D>,
+        t0: f64,
+        dt: f64,
+    ) -> Result<(), String> {
+        let p = &mut predicted.particles;
+        for h in &self.held {
+            let i = h.i;
+            p.x[i] = h.x;
+            p.x[i][0] += h.v[0] * dt;
+            p.v[i] = h.v;
+            p.rho[i] = h.rho;
+            p.e_tot[i] = h.e_tot;
+        }
+        let (edge, t) = (self.piston.0 + self.piston.1 * dt, t0 + dt);
+        let drive = self.edge_drive(p, edge)?;
+        let next = match self.buffer {
+            Some(buffer) => {
+                let step = (t0, buffer.pressure, self.piston.1);
+                let pressure = drive.unwrap_or(buffer.pressure);
+                let (velocity, held) =
+                    self.buffer_hold(p, buffer, (edge, t), pressure, Some(step))?;
+                // Where the step ends the buffer goes from this step's hold to the
+                // next's; the evaluation there ends this step and starts the next, so it
+                // sees their mean (a step's two rates then see its own hold on average).
+                for h in &held {
+                    let i = h.i;
+                    p.v[i] = (p.v[i] + h.v) * 0.5;
+                    p.rho[i] = 0.5 * (p.rho[i] + h.rho);
+                    p.e_tot[i] = 0.5 * (p.e_tot[i] + h.e_tot);
+                }
+                NextStep {
+                    velocity,
+                    pressure,
+                    held,
+                }
+            }
+            None => {
+                let velocity = match drive {
+                    Some(drive) => self.beyond.velocity([&self.fluid, &self.metal], drive)?,
+                    None => self.piston.1,
+                };
+                // The piston's velocity changes where the step ends: the evaluation there
+                // ends this step and starts the next, so its images move at the mean of
+                // the two (a step's two rates then see its own velocity on average; either
+                // side's alone put the pressure 1-3 % off SSP-RK2's in a 1.5 D column).
+                let mean = 0.5 * (self.piston.1 + velocity);
+                if let Axis::Walls { hi, .. } = domain.axes[0] {
+                    domain.axes[0] = Axis::Walls {
+                        lo: Some(Wall {
+                            x0: edge - mean * t,
+                            velocity: mean,
+                        }),
+                        hi,
+                    };
+                }
+                NextStep {
+                    velocity,
+                    pressure: f64::NAN,
+                    held: Vec::new(),
+                }
+            }
+        };
+        self.next = Some(next);
+        Ok(())
     }
 }
 
