@@ -372,8 +372,9 @@ struct Checkpoint<const D: usize> {
 }
 
 /// The newest checkpoint in `work` whose checksum holds and which has what the run
-/// needs: a window's rows for a window, the carried rates for the leapfrog (without
-/// them its next step would differ from the uninterrupted run's).
+/// needs: a window's rows for a window, the carried rates for the leapfrog and, in a
+/// window, the next step's boundaries (without them its next step would differ from
+/// the uninterrupted run's).
 fn newest_checkpoint<const D: usize>(
     work: &Path,
     window: bool,
@@ -406,13 +407,17 @@ fn newest_checkpoint<const D: usize>(
         } else {
             None
         };
-        // Only a leapfrog window whose last step set the next one's boundaries has them.
-        let window_next = match (
-            read_column(&nc, schema::WINDOW_NEXT_VELOCITY.name),
-            read_column(&nc, schema::WINDOW_NEXT_PRESSURE.name),
-        ) {
-            (Ok(v), Ok(p)) if v.len() == 1 && p.len() == 1 => Some([v[0], p[0]]),
-            _ => None,
+        // Every step of a leapfrog window sets the next one's boundaries, so its
+        // checkpoints hold them; without them the resumed run would differ.
+        let window_next = if leapfrog && window.is_some() {
+            let v = read_column(&nc, schema::WINDOW_NEXT_VELOCITY.name).ok()?;
+            let p = read_column(&nc, schema::WINDOW_NEXT_PRESSURE.name).ok()?;
+            match (v.as_slice(), p.as_slice()) {
+                (&[v], &[p]) => Some([v, p]),
+                _ => return None,
+            }
+        } else {
+            None
         };
         let carried = if leapfrog {
             let rates = read_column(&nc, schema::CARRIED_RATES.name).ok()?;
