@@ -75,9 +75,6 @@ struct Recorder<'a, const D: usize> {
     /// The leapfrog's carried rates as columns ([`Carried::to_columns`]), set before a
     /// step that writes a checkpoint.
     carried: Option<(Vec<f64>, Vec<f64>)>,
-    /// A leapfrog window's boundaries for the next step ([`Window::next_step`]), set
-    /// with `carried`.
-    window_next: Option<[f64; 2]>,
     /// The centres of the time series' bins, which the output's `series_x` holds.
     series_x: Vec<f64>,
 }
@@ -158,16 +155,6 @@ impl<const D: usize> Recorder<'_, D> {
                 data: summary,
             });
         }
-        if let Some(next) = &self.window_next {
-            tables.push(Table {
-                row_dim: "window_next_step",
-                columns: vec![
-                    TableColumn::scalar(schema::WINDOW_NEXT_VELOCITY),
-                    TableColumn::scalar(schema::WINDOW_NEXT_PRESSURE),
-                ],
-                data: next,
-            });
-        }
         tables
     }
 
@@ -178,13 +165,26 @@ impl<const D: usize> Recorder<'_, D> {
 
     fn checkpoint(&self, state: &State<D>) -> Result<(), String> {
         let (nc, b3) = checkpoint_paths(self.work, state.step);
+        let mut tables = self.checkpoint_tables();
+        // A leapfrog window's boundaries for the next step, which its last step set.
+        let next = self.window.as_ref().and_then(Window::next_step);
+        if let Some(next) = &next {
+            tables.push(Table {
+                row_dim: "window_next_step",
+                columns: vec![
+                    TableColumn::scalar(schema::WINDOW_NEXT_VELOCITY),
+                    TableColumn::scalar(schema::WINDOW_NEXT_PRESSURE),
+                ],
+                data: next,
+            });
+        }
         work::write_checked(&nc, |tmp| {
             write_state_with(
                 tmp,
                 state,
                 &self.names,
                 &[("stage", "impact checkpoint")],
-                &self.checkpoint_tables(),
+                &tables,
                 &[],
             )
         })?;
@@ -452,14 +452,15 @@ fn advance<const D: usize>(
 ) -> Result<Result<Outcome, PhysicsError>, String> {
     while state.t < target {
         if let Some(w) = recorder.window.as_mut() {
-            if w.prepare(state, &mut solver.domain)? {
+            let prepared = w.prepare(state, &mut solver.domain)?;
+            if prepared.changed {
                 recorder.order = x_order(state);
             }
             // The window moves its boundaries between steps (the piston's velocity,
             // the buffer's held state): a leapfrog step's end sets them for the next
             // step before its evaluation, so the rates it carries hold, unless the
             // window then let particles in or out or cut (docs/method.md).
-            if !w.kept_boundaries() {
+            if !prepared.rates_hold {
                 solver.discard_carried();
             }
         }
@@ -475,11 +476,6 @@ fn advance<const D: usize>(
         if let Some(w) = recorder.window.as_mut() {
             w.stepped(state, report.dt);
         }
-        recorder.window_next = recorder
-            .window
-            .as_ref()
-            .and_then(Window::next_step)
-            .filter(|_| recorder.checkpoint_due(state.t));
         if recorder.after_step(state, &report).is_break() {
             return Ok(Ok(Outcome::Stopped));
         }
@@ -552,7 +548,7 @@ impl ImpactStage {
                     );
                     if let (Some(w), Some((rows, ids))) = (window.as_mut(), c.window) {
                         w.resume(rows, ids)?;
-                        if let Some(next) = c.window_next.filter(|_| leapfrog) {
+                        if let Some(next) = c.window_next {
                             w.resume_next_step(next);
                         }
                     }
@@ -651,7 +647,6 @@ impl ImpactStage {
             crossed: None,
             window,
             carried: None,
-            window_next: None,
             series_x: bins_centres,
         };
         for (k, &target) in targets.iter().enumerate() {
@@ -744,14 +739,16 @@ impl Stage for ImpactStage {
             .window
             .as_ref()
             .is_some_and(|w| w.outflow == Outflow::Buffer);
-        if let (true, serde_yaml::Value::Mapping(m)) = (buffered, &mut params) {
-            m.insert("buffer_revision".into(), window::BUFFER_REVISION.into());
-        }
         // The same for how a leapfrog step moves a window's boundaries.
         let leapfrog_window = self.config.geometry.window.is_some()
             && self.params.scheme.integrator == IntegratorName::Leapfrog;
-        if let (true, serde_yaml::Value::Mapping(m)) = (leapfrog_window, &mut params) {
-            m.insert("leapfrog_revision".into(), window::LEAPFROG_REVISION.into());
+        if let serde_yaml::Value::Mapping(m) = &mut params {
+            if buffered {
+                m.insert("buffer_revision".into(), window::BUFFER_REVISION.into());
+            }
+            if leapfrog_window {
+                m.insert("leapfrog_revision".into(), window::LEAPFROG_REVISION.into());
+            }
         }
         params
     }

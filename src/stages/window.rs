@@ -377,6 +377,28 @@ struct Held<const D: usize> {
     e_tot: f64,
 }
 
+impl<const D: usize> Held<D> {
+    /// Put particle `i` of `p` back to its held state, moved on by its own x velocity
+    /// over `drift` seconds.
+    fn put_back(&self, p: &mut Particles<D>, drift: f64) {
+        let i = self.i;
+        p.x[i] = self.x;
+        p.x[i][0] += self.v[0] * drift;
+        p.v[i] = self.v;
+        p.rho[i] = self.rho;
+        p.e_tot[i] = self.e_tot;
+    }
+}
+
+/// What prepared the step about to start ([`Window::prepare`]).
+pub struct Prepared {
+    /// Whether particles entered or left.
+    pub changed: bool,
+    /// Whether the boundaries a leapfrog step's end set were kept and no particle
+    /// changed: then the rates that step ended with hold for the step about to start.
+    pub rates_hold: bool,
+}
+
 /// What a leapfrog step's end set for the step after it ([`StepEnd`]): the velocity
 /// the piston or the buffer's edge moves at, the pressure the edge is held at (NaN
 /// while the piston stands), and the buffer's particles as held.
@@ -412,8 +434,6 @@ pub struct Window<const D: usize> {
     /// Whether the step about to start has its boundaries from the last step's end
     /// (so the rates that step ended with hold for it), until its `prepare`.
     ready: bool,
-    /// Whether the last `prepare` kept those boundaries and changed no particle.
-    kept: bool,
     /// The first lattice layer not yet in the window.
     pub next_layer: usize,
     /// The medium the piston stands for.
@@ -461,7 +481,6 @@ impl<const D: usize> Window<D> {
             held: Vec::new(),
             next: None,
             ready: false,
-            kept: false,
             beyond: Beyond::Acoustic {
                 p: 0.0,
                 u: 0.0,
@@ -568,16 +587,15 @@ impl<const D: usize> Window<D> {
 
     /// Make the window ready for the step that starts at `state`: let layers in and
     /// material out as the front requires, set the piston's velocity, and put both
-    /// walls into `domain`. Returns whether particles entered or left.
+    /// walls into `domain`.
     ///
     /// After a leapfrog step that set the boundaries for this one ([`StepEnd`]), they
-    /// are kept unless a cut moves them; [`Self::kept_boundaries`] then says whether
-    /// the rates that step ended with hold for this one.
+    /// are kept unless a cut moves them.
     pub fn prepare(
         &mut self,
         state: &mut State<D>,
         domain: &mut Domain<D>,
-    ) -> Result<bool, String> {
+    ) -> Result<Prepared, String> {
         let t = state.t;
         let ready = std::mem::take(&mut self.ready);
         let mut changed = false;
@@ -597,10 +615,8 @@ impl<const D: usize> Window<D> {
             None
         } else {
             changed |= self.let_through(state);
-            if !keep && let Some(layer) = self.layer_at_piston(&state.particles, self.piston.0)? {
-                self.piston.1 = self
-                    .beyond
-                    .velocity([&self.fluid, &self.metal], layer.drive)?;
+            if !keep && let Some(drive) = self.edge_drive(&state.particles, self.piston.0)? {
+                self.piston.1 = self.beyond.velocity([&self.fluid, &self.metal], drive)?;
             }
             let (x, u) = self.piston;
             Some(Wall {
@@ -615,15 +631,10 @@ impl<const D: usize> Window<D> {
                 velocity: -self.v0,
             }),
         };
-        self.kept = keep && !changed;
-        Ok(changed)
-    }
-
-    /// Whether the last [`Self::prepare`] kept the boundaries a leapfrog step's end set
-    /// and changed no particle: then the rates that step ended with hold for the step
-    /// about to start.
-    pub fn kept_boundaries(&self) -> bool {
-        self.kept
+        Ok(Prepared {
+            changed,
+            rates_hold: keep && !changed,
+        })
     }
 
     /// The pressure the piston, or the buffer's edge, at `edge` (m) answers: that of
@@ -912,30 +923,25 @@ impl<const D: usize> Window<D> {
     /// the piston's or edge's new velocity and pressure take over once the row is
     /// booked.
     pub fn stepped(&mut self, state: &mut State<D>, dt: f64) {
-        let next = self.next.take();
-        let (held, drift) = match &next {
-            Some(n) => (n.held.clone(), 0.0),
-            None => (std::mem::take(&mut self.held), dt),
+        // The next hold's particles already stand where the step ends.
+        let (held, drift, next) = match self.next.take() {
+            Some(n) => (n.held, 0.0, Some((n.velocity, n.pressure))),
+            None => (std::mem::take(&mut self.held), dt, None),
         };
         let p = &mut state.particles;
         for h in held {
             let i = h.i;
             self.books.entered[1] += p.m[i] * (h.v[0] - p.v[i][0]);
             self.books.entered[2] += p.m[i] * (h.e_tot - p.e_tot[i]);
-            p.x[i] = h.x;
-            p.x[i][0] += h.v[0] * drift;
-            p.v[i] = h.v;
-            p.rho[i] = h.rho;
-            p.e_tot[i] = h.e_tot;
+            h.put_back(p, drift);
         }
         self.piston.0 += self.piston.1 * dt;
         self.record(state);
-        if let Some(n) = next {
-            self.piston.1 = n.velocity;
+        if let Some((velocity, pressure)) = next {
+            self.piston.1 = velocity;
             if let Some(b) = self.buffer.as_mut() {
-                b.pressure = n.pressure;
+                b.pressure = pressure;
             }
-            self.held = n.held;
             self.ready = true;
         }
     }
@@ -1014,11 +1020,9 @@ impl<const D: usize> Window<D> {
     /// as having entered.
     fn hold_buffer(&mut self, state: &mut State<D>, buffer: Buffer) -> Result<(), String> {
         let edge = self.piston.0;
-        let interior = |x: f64| x >= edge && x < edge + self.reach;
-        let drive = match self.mean_state(&state.particles, edge, interior)? {
-            Some(layer) => layer.drive,
-            None => buffer.pressure,
-        };
+        let drive = self
+            .edge_drive(&state.particles, edge)?
+            .unwrap_or(buffer.pressure);
         let (u, held) = self.buffer_hold(&state.particles, buffer, (edge, state.t), drive, None)?;
         let p = &mut state.particles;
         for h in &held {
@@ -1192,12 +1196,7 @@ impl<const D: usize> StepEnd<D> for Window<D> {
     ) -> Result<(), String> {
         let p = &mut predicted.particles;
         for h in &self.held {
-            let i = h.i;
-            p.x[i] = h.x;
-            p.x[i][0] += h.v[0] * dt;
-            p.v[i] = h.v;
-            p.rho[i] = h.rho;
-            p.e_tot[i] = h.e_tot;
+            h.put_back(p, dt);
         }
         let (edge, t) = (self.piston.0 + self.piston.1 * dt, t0 + dt);
         let drive = self.edge_drive(p, edge)?;
