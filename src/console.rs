@@ -4,8 +4,10 @@
 //! carries on: a study still runs every run and writes its summary.
 //!
 //! [`out!`](crate::out) is `println!` to stdout, [`note!`](crate::note) is `eprintln!`
-//! to stderr.
+//! to stderr. Runs of a study computed at once each print under their own prefix
+//! ([`with_prefix`]), so their interleaved lines still say which run they are from.
 
+use std::cell::RefCell;
 use std::fmt;
 use std::io::{self, Write};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -13,12 +15,32 @@ use std::sync::atomic::{AtomicBool, Ordering};
 static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
 static STDERR_CLOSED: AtomicBool = AtomicBool::new(false);
 
+thread_local! {
+    /// What this thread's lines start with ("" but inside [`with_prefix`]).
+    static PREFIX: RefCell<String> = const { RefCell::new(String::new()) };
+}
+
+/// Run `f` with every line this thread prints starting with `prefix` (the prefix
+/// before it is restored afterwards, whatever `f` returns).
+pub fn with_prefix<R>(prefix: &str, f: impl FnOnce() -> R) -> R {
+    struct Restore(String);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            PREFIX.with(|p| *p.borrow_mut() = std::mem::take(&mut self.0));
+        }
+    }
+    let _restore = Restore(PREFIX.with(|p| p.replace(prefix.to_string())));
+    f()
+}
+
 fn line(stream: &mut dyn Write, closed: &AtomicBool, args: fmt::Arguments) {
     if closed.load(Ordering::Relaxed) {
         return;
     }
+    let prefix = PREFIX.with(|p| p.borrow().clone());
     let written = stream
-        .write_fmt(args)
+        .write_all(prefix.as_bytes())
+        .and_then(|()| stream.write_fmt(args))
         .and_then(|()| stream.write_all(b"\n"))
         .and_then(|()| stream.flush());
     if written.is_err() {
@@ -92,5 +114,21 @@ mod tests {
         let open = AtomicBool::new(false);
         line(&mut sink, &open, format_args!("three {}", 3));
         assert_eq!(sink, b"three 3\n");
+    }
+
+    #[test]
+    fn a_prefix_starts_this_threads_lines_until_it_ends() {
+        let open = AtomicBool::new(false);
+        let mut sink = Vec::new();
+        with_prefix("run 2/4: ", || {
+            line(&mut sink, &open, format_args!("impact"));
+            with_prefix("inner ", || line(&mut sink, &open, format_args!("x")));
+            line(&mut sink, &open, format_args!("again"));
+        });
+        line(&mut sink, &open, format_args!("after"));
+        assert_eq!(
+            String::from_utf8(sink).unwrap(),
+            "run 2/4: impact\ninner x\nrun 2/4: again\nafter\n"
+        );
     }
 }

@@ -133,6 +133,20 @@ pub fn check_study(runs: usize, disk: f64, limits: &Limits) -> Result<(), Refusa
     Ok(())
 }
 
+/// Refuse `jobs` runs at once whose largest together need `memory`, more than the
+/// machine has (each run alone was checked by [`check_run`]).
+pub fn check_at_once(jobs: usize, memory: f64, limits: &Limits) -> Result<(), Refusal> {
+    if jobs > 1 && !fits(memory, limits.memory) {
+        return Err(Refusal::TooLarge(format!(
+            "memory: {jobs} runs at once need up to about {} together, {} available: give \
+             fewer --jobs",
+            size(memory),
+            size(limits.memory)
+        )));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -57,9 +57,14 @@ pub enum Command {
         /// The cache folder.
         #[arg(long, default_value = "artifacts")]
         artifacts: PathBuf,
-        /// Threads (default: all cores). Never changes a result.
+        /// Threads in all (default: all cores), split between the jobs. Never changes a
+        /// result.
         #[arg(long)]
         threads: Option<usize>,
+        /// Runs computed at once (default 1); runs sharing a stage compute it once.
+        /// Never changes a result.
+        #[arg(long)]
+        jobs: Option<usize>,
         /// List the runs and their analysis keys, run nothing.
         #[arg(long)]
         dry_run: bool,
@@ -186,12 +191,13 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             experiment,
             artifacts,
             threads,
+            jobs,
             dry_run,
             limits,
         } => crate::studies::run::run_study(
             &experiment,
             &artifacts,
-            threads,
+            crate::studies::jobs::Jobs::new(jobs, threads)?,
             dry_run,
             &limits.request(),
         ),

@@ -6,6 +6,21 @@
 use super::schema::VarSpec;
 use std::path::Path;
 
+/// Keep HDF5 from printing its error stack on this thread. netCDF probes for
+/// attributes that may be absent and turns HDF5's printing of the failed probes off,
+/// but only on the thread that first opens a file (HDF5 keeps the setting per thread),
+/// so every other thread that reads or writes a file (the pools of runs computed at
+/// once) calls this first; the errors themselves still come back as netCDF's.
+pub fn quiet_hdf5_on_this_thread() {
+    use hdf5_metno_sys::h5e::{H5E_DEFAULT, H5Eset_auto2};
+    let _serialised = hdf5_metno_sys::LOCK.lock();
+    // SAFETY: no printing function and no client data; HDF5 only stores the null pair
+    // for the calling thread's default error stack, under the lock netCDF's calls hold.
+    unsafe {
+        H5Eset_auto2(H5E_DEFAULT, None, std::ptr::null_mut());
+    }
+}
+
 /// A netCDF error, naming the file and what was being done.
 pub(crate) fn fail(path: &Path, what: &str, e: netcdf::Error) -> String {
     format!("{}: {what}: {e}", path.display())

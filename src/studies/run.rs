@@ -9,6 +9,7 @@
 //! (exit 2), and any other failure (a disk, a corrupt artifact) at once (exit 1).
 
 use super::convergence;
+use super::jobs::Jobs;
 use super::pipelines::{
     Failure, LimitRequest, bad, cached_output, failed, guarded_estimate, lease, load_pipeline,
     open_store, pipeline_of, pool, record_breakdown, recorded_failure, run_failure,
@@ -128,16 +129,17 @@ pub fn run_pipeline(
     Ok(())
 }
 
-/// `mesoshock study EXPERIMENT`.
+/// `mesoshock study EXPERIMENT`: its runs through the cache, up to `jobs.jobs` at
+/// once, then its summary and figures, written once when every run has ended.
 pub fn run_study(
     experiment: &Path,
     artifacts: &Path,
-    threads: Option<usize>,
+    jobs: Jobs,
     dry_run: bool,
     limits: &LimitRequest,
 ) -> Result<(), Failure> {
     let exp = load_experiment(experiment).map_err(|e| bad(e.to_string()))?;
-    let cost = guard_study(&exp, artifacts, threads, limits)?;
+    let cost = guard_study(&exp, artifacts, jobs, limits)?;
     if dry_run {
         // Only read: a cache folder that does not exist yet holds nothing.
         let store = artifacts.is_dir().then(|| Store::open_read_only(artifacts));
@@ -159,15 +161,15 @@ pub fn run_study(
         out!("{cost}");
         return Ok(());
     }
-    let threads = pool(threads)?;
+    pool(Some(jobs.threads))?;
     let store = open_store(artifacts)?;
     let options = RunOptions {
-        threads,
+        threads: jobs.threads,
         lease: lease()?,
         ..RunOptions::default()
     };
     if let Some(st) = &exp.stability {
-        return stability_run::run(&exp, st, &store, &options);
+        return stability_run::run(&exp, st, &store, &options, jobs);
     }
     // Every run's pipeline first: bad input stops the study before anything runs.
     let pipelines = exp
@@ -175,22 +177,52 @@ pub fn run_study(
         .iter()
         .map(|r| pipeline_of(&r.config))
         .collect::<Result<Vec<_>, _>>()?;
-    let mut results = vec![];
-    for (k, (r, (p, keys))) in exp.runs.iter().zip(&pipelines).enumerate() {
-        let what = format!("run {}/{}: {}", k + 1, exp.runs.len(), r.describe());
-        note!("{what}");
-        let ran = run_one(p, keys, &store, &options).map_err(|f| f.within(&what))?;
-        results.push(match ran {
-            Ran::Done(outputs) => {
-                draw(&r.config, &outputs, store.root()).map_err(failed)?;
-                RunResult::Done(outputs.files())
+    // A run with another's keys is that run, computed once.
+    let distinct: Vec<usize> = (0..exp.runs.len())
+        .filter(|&k| cost.same_as[k].is_none())
+        .collect();
+    let what = |k: usize| {
+        format!(
+            "run {}/{}: {}",
+            k + 1,
+            exp.runs.len(),
+            exp.runs[k].describe()
+        )
+    };
+    let ran = jobs.each(
+        distinct.len(),
+        |d| format!("[{}/{}] ", distinct[d] + 1, exp.runs.len()),
+        |d, threads| {
+            let k = distinct[d];
+            let (r, (p, keys)) = (&exp.runs[k], &pipelines[k]);
+            note!("{}", what(k));
+            let options = RunOptions {
+                threads,
+                ..options.clone()
+            };
+            let ran = run_one(p, keys, &store, &options).map_err(|f| f.within(&what(k)))?;
+            Ok(match ran {
+                Ran::Done(outputs) => {
+                    draw(&r.config, &outputs, store.root()).map_err(failed)?;
+                    RunResult::Done(outputs.files())
+                }
+                Ran::Failed(stage, breakdown) => {
+                    note!("{}: {}", what(k), describe_breakdown(&stage, &breakdown));
+                    RunResult::Failed { stage, breakdown }
+                }
+            })
+        },
+    )?;
+    let results: Vec<RunResult> = (0..exp.runs.len())
+        .map(|k| {
+            let first = cost.same_as[k].unwrap_or(k);
+            if first != k {
+                note!("{}: the same run as run {}", what(k), first + 1);
             }
-            Ran::Failed(stage, breakdown) => {
-                note!("{what}: {}", describe_breakdown(&stage, &breakdown));
-                RunResult::Failed { stage, breakdown }
-            }
-        });
-    }
+            let d = distinct.binary_search(&first).expect("a distinct run");
+            ran[d].clone()
+        })
+        .collect();
     let summary = write_study(&exp, &results, store.root()).map_err(failed)?;
     let failures = summary.failures();
     if failures.is_empty() {
@@ -216,10 +248,11 @@ struct StudyCost {
     impacts: usize,
     /// Particle-steps of those impacts.
     particle_steps: f64,
-    /// Their wall time at the measured throughput, s.
+    /// Their wall time at the measured throughput, s: the runs taken in order by the
+    /// first free job.
     seconds: f64,
-    /// The threads the time is for.
-    threads: usize,
+    /// The jobs and threads the time is for.
+    jobs: Jobs,
     /// Every stage's output of the runs to compute, bytes.
     disk: f64,
 }
@@ -232,16 +265,20 @@ impl std::fmt::Display for StudyCost {
         write!(
             f,
             "to compute: {} run{} ({} impact{}, {:.2e} particle-steps): about {} on {} \
-             thread{} at the measured throughput, one run after another (estimate good to \
-             about a factor of two), and {} of outputs",
+             thread{} at the measured throughput, {} (estimate good to about a factor of \
+             two), and {} of outputs",
             self.runs,
             if self.runs == 1 { "" } else { "s" },
             self.impacts,
             if self.impacts == 1 { "" } else { "s" },
             self.particle_steps,
             crate::estimate::duration(self.seconds),
-            self.threads,
-            if self.threads == 1 { "" } else { "s" },
+            self.jobs.threads,
+            if self.jobs.threads == 1 { "" } else { "s" },
+            match self.jobs.jobs {
+                1 => "one run after another".to_string(),
+                n => format!("{n} runs at once"),
+            },
             crate::estimate::size(self.disk)
         )?;
         let repeats = self.same_as.iter().flatten().count();
@@ -259,17 +296,18 @@ impl std::fmt::Display for StudyCost {
     }
 }
 
-/// Refuse a study with a degenerate run, a run that exceeds the machine, or runs to
-/// compute that together need more disk than there is (see [`crate::resources`]); what
-/// the runs to compute cost, each distinct run counted once.
+/// Refuse a study with a degenerate run, a run that exceeds the machine, runs
+/// computed at once that together need more memory than there is, or runs to compute
+/// that together need more disk (see [`crate::resources`]); what the runs to compute
+/// cost, each distinct run counted once, each estimated on the threads of one job.
 fn guard_study(
     exp: &Experiment,
     artifacts: &Path,
-    threads: Option<usize>,
+    jobs: Jobs,
     limits: &LimitRequest,
 ) -> Result<StudyCost, Failure> {
     let bounds = limits.limits(artifacts)?;
-    let threads = threads_or_cores(threads)?;
+    let threads = jobs.threads_per_run();
     let store = Store::open_read_only(artifacts);
     let mut cost = StudyCost {
         runs: 0,
@@ -277,11 +315,13 @@ fn guard_study(
         impacts: 0,
         particle_steps: 0.0,
         seconds: 0.0,
-        threads,
+        jobs,
         disk: 0.0,
     };
     let mut first_with = std::collections::HashMap::new();
     let mut impacts_seen = std::collections::HashSet::new();
+    // Each run to compute: its memory, and its impact's time if it computes one.
+    let mut needs: Vec<(f64, f64)> = vec![];
     for (k, r) in exp.runs.iter().enumerate() {
         let (p, keys) = pipeline_of(&r.config)?;
         let first = *first_with.entry(keys.clone()).or_insert(k);
@@ -303,6 +343,7 @@ fn guard_study(
         let e = guarded_estimate(&r.config, &label, threads, &bounds, limits.ignore_limits)?;
         cost.runs += 1;
         cost.disk += e.outputs;
+        let mut seconds = 0.0;
         let impact = p.stages.iter().position(|s| s.name() == "impact");
         if let Some(i) = impact
             && lacking.contains(&"impact")
@@ -310,10 +351,15 @@ fn guard_study(
         {
             cost.impacts += 1;
             cost.particle_steps += e.mean_held * e.steps;
-            cost.seconds += e.seconds;
+            seconds = e.seconds;
         }
+        needs.push((e.memory, seconds));
     }
-    match crate::resources::check_study(cost.runs, cost.disk, &bounds) {
+    cost.seconds = jobs.makespan(needs.iter().map(|n| n.1));
+    let memory = jobs.memory_at_once(needs.iter().map(|n| n.0));
+    let checked = crate::resources::check_study(cost.runs, cost.disk, &bounds)
+        .and_then(|()| crate::resources::check_at_once(jobs.jobs.min(cost.runs), memory, &bounds));
+    match checked {
         Err(r) if !limits.ignore_limits => Err(bad(format!("{}: {r}", exp.file.display()))),
         _ => Ok(cost),
     }

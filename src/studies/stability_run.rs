@@ -6,6 +6,7 @@
 //! but for an analysis that fails where the exact state of the scene does not exist
 //! (past an EOS's limit): that run is recorded as `unanalysed`.
 
+use super::jobs::Jobs;
 use super::pipelines::{
     Failure, cached_output, failed, pipeline_of, record_breakdown, recorded_failure, run_failure,
 };
@@ -18,16 +19,23 @@ use std::path::Path;
 
 /// The entry of every run of `exp`, computing what the cache lacks when `compute`
 /// (else a run with neither a failure record nor an analysis is named and exit 1).
+/// Up to `jobs.jobs` runs are computed at once.
 pub fn entries(
     exp: &Experiment,
     st: &Stability,
     store: &Store,
     options: &RunOptions,
     compute: bool,
+    jobs: Jobs,
 ) -> Result<Vec<Entry>, Failure> {
     let labels = stability::scheme_labels(exp, st);
-    let mut out = vec![];
-    for (k, r) in exp.runs.iter().enumerate() {
+    let label = |k: usize| format!("[{}/{}] ", k + 1, exp.runs.len());
+    jobs.each(exp.runs.len(), label, |k, threads| {
+        let r = &exp.runs[k];
+        let options = RunOptions {
+            threads,
+            ..options.clone()
+        };
         let (p, keys) = pipeline_of(&r.config)?;
         let what = format!("run {}/{}: {}", k + 1, exp.runs.len(), r.describe());
         let (outcome, source) = match recorded_failure(store, &p, &keys) {
@@ -42,7 +50,7 @@ pub fn entries(
             }
             None => {
                 note!("{what}");
-                match p.run(store, options, |line| note!("{line}")) {
+                match p.run(store, &options, |line| note!("{line}")) {
                     Ok(reports) => {
                         let analysis = reports
                             .iter()
@@ -69,7 +77,7 @@ pub fn entries(
                 }
             }
         };
-        out.push(Entry {
+        Ok(Entry {
             case: exp.cases[r.case].name.clone(),
             scheme: labels[k].clone(),
             v0: r.config.impact.v0,
@@ -77,9 +85,8 @@ pub fn entries(
             past_eos_limit: stability::past_eos_limit(&r.config),
             outcome,
             source,
-        });
-    }
-    Ok(out)
+        })
+    })
 }
 
 /// Write the table, the CFL limits and the charts of a stability study.
@@ -102,13 +109,18 @@ pub fn run(
     st: &Stability,
     store: &Store,
     options: &RunOptions,
+    jobs: Jobs,
 ) -> Result<(), Failure> {
-    let entries = entries(exp, st, store, options, true)?;
+    let entries = entries(exp, st, store, options, true, jobs)?;
     write(exp, &entries, store.root())
 }
 
 /// `figures` of a stability experiment: from the cache alone.
 pub fn redraw(exp: &Experiment, st: &Stability, store: &Store, out: &Path) -> Result<(), Failure> {
-    let entries = entries(exp, st, store, &RunOptions::default(), false)?;
+    let one = Jobs {
+        jobs: 1,
+        threads: 1,
+    };
+    let entries = entries(exp, st, store, &RunOptions::default(), false, one)?;
     write(exp, &entries, out)
 }
