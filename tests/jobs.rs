@@ -3,7 +3,7 @@
 //! computed once, the two impacts run at the same time, a study killed in the middle
 //! of them resumes from their checkpoints, and every stage output, every figure and the
 //! summary (but for the measured wall time) are the bytes of the same study run with
-//! `--jobs 1`.
+//! `--jobs 1`. And the flags of the two executors are checked before anything runs.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -11,6 +11,7 @@ use std::time::{Duration, Instant};
 mod common;
 
 use common::process::mesoshock;
+use common::study::summary_without_wall_time;
 
 const BASE: &str =
     "geometry: {dims: 1, diameter: 1.0e-6, particles_per_diameter: 32, fluid_length: 3.0e-6,
@@ -25,10 +26,7 @@ sweep:
 ";
 
 fn study_folder() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("base.yaml"), BASE).unwrap();
-    std::fs::write(dir.path().join("sweep.yaml"), EXPERIMENT).unwrap();
-    dir
+    common::study::study_folder(BASE, EXPERIMENT)
 }
 
 /// Every file under `dir`, relative to it, sorted.
@@ -47,24 +45,6 @@ fn files(dir: &Path) -> Vec<PathBuf> {
     }
     out.sort();
     out
-}
-
-/// The summary without its wall-time column, the one thing a rerun measures anew.
-fn summary_without_wall_time(dir: &Path) -> String {
-    let csv = std::fs::read_to_string(dir.join("artifacts/studies/sweep/summary.csv")).unwrap();
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let wall = header
-        .iter()
-        .position(|c| *c == "impact_wall_time")
-        .expect("a wall-time column");
-    csv.lines()
-        .map(|l| {
-            let mut cells: Vec<&str> = l.split(',').collect();
-            cells.remove(wall);
-            cells.join(",")
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 /// The impact checkpoints written so far, per unfinished impact.
@@ -173,4 +153,49 @@ fn runs_at_once_share_stages_resume_when_killed_and_give_one_jobs_bytes() {
         summary_without_wall_time(one.path()),
         summary_without_wall_time(two.path())
     );
+}
+
+/// Flags that belong to the other executor, more jobs than threads, and a run an
+/// experiment does not have are bad input (exit 2) that creates nothing.
+#[test]
+fn executor_flags_and_runs_are_checked_before_anything_runs() {
+    let dir = study_folder();
+    let d = dir.path();
+    for (args, says) in [
+        (
+            &["study", "sweep.yaml", "--jobs", "3", "--threads", "2"][..],
+            "--jobs 3 with 2 threads",
+        ),
+        (
+            &["study", "sweep.yaml", "--time", "1:00:00"],
+            "--time is for `--executor slurm`",
+        ),
+        (
+            &["study", "sweep.yaml", "--executor", "slurm", "--jobs", "2"],
+            "--jobs is for the local executor",
+        ),
+        (&["run", "sweep.yaml"], "give --run K (1 to 3)"),
+        (&["run", "sweep.yaml", "--run", "4"], "has runs 1 to 3"),
+        (
+            &["run", "base.yaml", "--run", "1"],
+            "is a pipeline file, not an experiment",
+        ),
+    ] {
+        let (code, _, err) = mesoshock(d, args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+    assert!(!d.join("artifacts").exists());
+    // A dry run on Slurm prints the scripts and submits nothing.
+    let (code, out, err) = mesoshock(
+        d,
+        &["study", "sweep.yaml", "--executor", "slurm", "--dry-run"],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("#SBATCH --array=0-2") && out.contains("RUNS=(1 2 3)"),
+        "{out}"
+    );
+    assert!(out.contains("--dependency=afterany"), "{out}");
+    assert!(!d.join("artifacts").exists());
 }

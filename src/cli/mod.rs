@@ -25,11 +25,15 @@ pub struct Cli {
 /// Subcommands.
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Run what the cache lacks of a pipeline.
+    /// Run what the cache lacks of a pipeline, or of one run of an experiment.
     Run {
-        /// The pipeline file.
+        /// The pipeline file, or an experiment file with --run.
         #[arg(default_value = "pipeline.yaml")]
         pipeline: PathBuf,
+        /// Run K (from 1, as `study --dry-run` numbers them) of an experiment file:
+        /// what one task of a study on a cluster computes.
+        #[arg(long, value_name = "K")]
+        run: Option<usize>,
         /// The cache folder.
         #[arg(long, default_value = "artifacts")]
         artifacts: PathBuf,
@@ -65,9 +69,16 @@ pub enum Command {
         /// Never changes a result.
         #[arg(long)]
         jobs: Option<usize>,
-        /// List the runs and their analysis keys, run nothing.
+        /// Where the runs are computed: here, or submitted to Slurm as a job array
+        /// (one task per run to compute) and a summary job after it.
+        #[arg(long, value_enum, default_value = "local")]
+        executor: Executor,
+        /// List the runs and their analysis keys, run nothing (with `--executor
+        /// slurm`: print the job scripts, submit nothing).
         #[arg(long)]
         dry_run: bool,
+        #[command(flatten)]
+        slurm: SlurmArgs,
         #[command(flatten)]
         limits: LimitArgs,
     },
@@ -142,6 +153,110 @@ pub enum Command {
     },
 }
 
+/// Where a study's runs are computed.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Executor {
+    /// On this machine, `--jobs` at once.
+    Local,
+    /// Through Slurm's sbatch, against a cache on a filesystem the nodes share.
+    Slurm,
+}
+
+/// What `study --executor slurm` tells sbatch for each job.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct SlurmArgs {
+    /// Slurm partition.
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// Time limit of each task, as sbatch takes it (`90`, `4:00:00`, `1-12:00`).
+    #[arg(long)]
+    pub time: Option<String>,
+    /// CPUs of each task: the threads each run gets (default 1).
+    #[arg(long, value_name = "N")]
+    pub cpus_per_task: Option<usize>,
+    /// Memory of each task, as sbatch takes it (`8G`).
+    #[arg(long)]
+    pub mem: Option<String>,
+    /// Account the jobs are charged to.
+    #[arg(long)]
+    pub account: Option<String>,
+    /// Any other sbatch option for every job, as written (`--sbatch=--qos=long`;
+    /// repeatable).
+    #[arg(long, value_name = "OPTION")]
+    pub sbatch: Vec<String>,
+    /// Wait until the summary job has ended, and exit as it did.
+    #[arg(long)]
+    pub wait: bool,
+}
+
+impl SlurmArgs {
+    /// The flags given, by name: what the local executor refuses.
+    fn given(&self) -> Vec<&'static str> {
+        let mut out = vec![];
+        for (name, set) in [
+            ("--partition", self.partition.is_some()),
+            ("--time", self.time.is_some()),
+            ("--cpus-per-task", self.cpus_per_task.is_some()),
+            ("--mem", self.mem.is_some()),
+            ("--account", self.account.is_some()),
+            ("--sbatch", !self.sbatch.is_empty()),
+            ("--wait", self.wait),
+        ] {
+            if set {
+                out.push(name);
+            }
+        }
+        out
+    }
+
+    /// The library's form.
+    fn options(&self) -> crate::studies::slurm::SlurmOptions {
+        crate::studies::slurm::SlurmOptions {
+            partition: self.partition.clone(),
+            time: self.time.clone(),
+            cpus_per_task: self.cpus_per_task.unwrap_or(1),
+            mem: self.mem.clone(),
+            account: self.account.clone(),
+            extra: self.sbatch.clone(),
+            wait: self.wait,
+        }
+    }
+}
+
+/// Where the runs of `study` go, checked against the flags that belong to the other
+/// executor.
+fn executor(
+    executor: Executor,
+    jobs: Option<usize>,
+    threads: Option<usize>,
+    slurm: &SlurmArgs,
+) -> Result<crate::studies::run::Executor, Failure> {
+    use crate::studies::pipelines::bad;
+    match executor {
+        Executor::Local => {
+            if let Some(flag) = slurm.given().first() {
+                return Err(bad(format!(
+                    "{flag} is for `--executor slurm`; this study runs here"
+                )));
+            }
+            Ok(crate::studies::run::Executor::Local(
+                crate::studies::jobs::Jobs::new(jobs, threads)?,
+            ))
+        }
+        Executor::Slurm => {
+            for (flag, set) in [("--jobs", jobs.is_some()), ("--threads", threads.is_some())] {
+                if set {
+                    return Err(bad(format!(
+                        "{flag} is for the local executor: on Slurm each run is a task of \
+                         --cpus-per-task CPUs"
+                    )));
+                }
+            }
+            Ok(crate::studies::run::Executor::Slurm(slurm.options()))
+        }
+    }
+}
+
 /// What a run may take of the machine (see [`crate::resources`]).
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct LimitArgs {
@@ -172,6 +287,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Run {
             pipeline,
+            run,
             artifacts,
             until,
             force,
@@ -180,6 +296,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             limits,
         } => crate::studies::run::run_pipeline(
             &pipeline,
+            run,
             &artifacts,
             until,
             force,
@@ -192,12 +309,14 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             artifacts,
             threads,
             jobs,
+            executor: chosen,
             dry_run,
+            slurm,
             limits,
         } => crate::studies::run::run_study(
             &experiment,
             &artifacts,
-            crate::studies::jobs::Jobs::new(jobs, threads)?,
+            executor(chosen, jobs, threads, &slurm)?,
             dry_run,
             &limits.request(),
         ),

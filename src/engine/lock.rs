@@ -101,11 +101,27 @@ pub struct Holder {
     /// When it took the lock, seconds since the Unix epoch (0 when unknown).
     #[serde(default)]
     pub since: f64,
+    /// The Slurm job it runs in, if it does ("1234_5" for task 5 of array 1234).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub job: Option<String>,
+}
+
+/// The Slurm job this process runs in, from the variables Slurm sets in a job.
+fn this_job() -> Option<String> {
+    let var = |n: &str| std::env::var(n).ok().filter(|v| !v.is_empty());
+    match (var("SLURM_ARRAY_JOB_ID"), var("SLURM_ARRAY_TASK_ID")) {
+        (Some(array), Some(task)) => Some(format!("{array}_{task}")),
+        _ => var("SLURM_JOB_ID"),
+    }
 }
 
 impl std::fmt::Display for Holder {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "process {} on {}", self.pid, self.host)
+        write!(f, "process {} on {}", self.pid, self.host)?;
+        match &self.job {
+            Some(job) => write!(f, " (Slurm job {job})"),
+            None => Ok(()),
+        }
     }
 }
 
@@ -165,6 +181,7 @@ fn parse_holder(text: &str) -> Option<Holder> {
         pid,
         host,
         since: 0.0,
+        job: None,
     })
 }
 
@@ -367,6 +384,7 @@ pub fn acquire(
         pid: std::process::id(),
         host: here.clone(),
         since: epoch_seconds(SystemTime::now()),
+        job: this_job(),
     };
     let mut last: Option<(Seen, Instant)> = None;
     let mut next_report = Instant::now();
@@ -431,6 +449,7 @@ pub fn pin(dir: &Path, key: &str, lease: Lease) -> io::Result<KeyLock> {
         pid: std::process::id(),
         host: host_name(),
         since: epoch_seconds(SystemTime::now()),
+        job: this_job(),
     };
     let path = dir.join(format!("{key}{PIN}{}", unique_token()));
     try_create(&path, &me, lease)?
@@ -441,9 +460,13 @@ pub fn pin(dir: &Path, key: &str, lease: Lease) -> io::Result<KeyLock> {
 /// does not wait): on this host, whether its flock is held; from another host, whether
 /// it was renewed within the lease by the file's time.
 pub fn is_live(path: &Path, lease: Lease) -> bool {
-    let Ok(mut file) = File::open(path) else {
-        return false;
-    };
+    live_holder(path, lease).is_some()
+}
+
+/// The live holder of the lock at `path`, judged as [`is_live`] does: None if nobody
+/// holds it, Some(None) if somebody does whose file names nobody.
+pub fn live_holder(path: &Path, lease: Lease) -> Option<Option<Holder>> {
+    let mut file = File::open(path).ok()?;
     let holder = parse_holder(&read_text(&mut file));
     let free = flock_free(&file);
     let age = file
@@ -452,7 +475,9 @@ pub fn is_live(path: &Path, lease: Lease) -> bool {
         .and_then(|m| m.modified().ok())
         .and_then(|t| SystemTime::now().duration_since(t).ok())
         .unwrap_or_default();
-    stale_reason(&holder, free, age, lease, &host_name()).is_none()
+    stale_reason(&holder, free, age, lease, &host_name())
+        .is_none()
+        .then_some(holder)
 }
 
 #[cfg(test)]

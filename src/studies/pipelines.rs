@@ -223,7 +223,9 @@ pub fn pipeline_of(cfg: &config::PipelineConfig) -> Result<(Pipeline, Vec<Key>),
 /// Size rayon's global pool to `threads` (default: every core) and return it. The
 /// command itself stays on the main thread: HDF5 keeps its error-printing switch per
 /// thread and netCDF turns it off only on the thread that first opens a file, so all
-/// file work happens on one thread and only the solver's loops fan out.
+/// file work of a command happens on one thread and only the solver's loops fan out
+/// (runs of a study at once each keep to their own thread, which quiets HDF5 itself:
+/// [`super::jobs`]).
 pub fn pool(threads: Option<usize>) -> Result<usize, Failure> {
     let threads = threads_or_cores(threads)?;
     rayon::ThreadPoolBuilder::new()

@@ -31,31 +31,40 @@ use std::path::{Path, PathBuf};
 /// Where a study's summary and plots go: `<out>/studies/<experiment file stem>/`, a
 /// folder that belongs to one experiment file (its `.experiment` names the file). An
 /// experiment of the same file name elsewhere gets `<stem>-<8 hex of its path's
-/// hash>/`, so two experiments never write over each other's summary.
+/// hash>/`, so two experiments never write over each other's summary. Made, and
+/// claimed for the experiment, if it is not there.
 pub fn study_dir(out: &Path, experiment: &Path) -> Result<PathBuf, String> {
-    let stem = experiment
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "study".into());
     let source = std::fs::canonicalize(experiment)
         .map_err(|e| format!("{}: {e}", experiment.display()))?
         .display()
         .to_string();
+    let dir = study_dir_of(out, experiment);
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    if std::fs::read_to_string(dir.join(OWNER)).is_err() {
+        crate::engine::atomic::write(&dir.join(OWNER), format!("{source}\n"))?;
+    }
+    Ok(dir)
+}
+
+/// The folder [`study_dir`] names, neither made nor claimed (for a dry run).
+pub fn study_dir_of(out: &Path, experiment: &Path) -> PathBuf {
+    let stem = experiment
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "study".into());
+    let source = std::fs::canonicalize(experiment).map_or_else(
+        |_| experiment.display().to_string(),
+        |p| p.display().to_string(),
+    );
     let studies = out.join("studies");
     let plain = studies.join(&stem);
-    let owner = |dir: &Path| std::fs::read_to_string(dir.join(OWNER)).ok();
-    let dir = match owner(&plain) {
-        Some(o) if o.trim_end() != source => {
+    match std::fs::read_to_string(plain.join(OWNER)) {
+        Ok(o) if o.trim_end() != source => {
             let hash = blake3::hash(source.as_bytes()).to_hex();
             studies.join(format!("{stem}-{}", &hash[..8]))
         }
         _ => plain,
-    };
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    if owner(&dir).is_none() {
-        crate::engine::atomic::write(&dir.join(OWNER), format!("{source}\n"))?;
     }
-    Ok(dir)
 }
 
 /// The file in a study folder that names the experiment it belongs to.
@@ -63,10 +72,14 @@ const OWNER: &str = ".experiment";
 
 /// `mesoshock run PIPELINE`: what the cache lacks of a pipeline, after its estimate is
 /// checked against the machine (all of it said, nothing run, with `dry_run`); then its
-/// figures.
+/// figures. `run EXPERIMENT --run K` is run K (from 1) of an experiment, as its study
+/// would compute it: a breakdown is recorded in the cache for the study's summary to
+/// read (and exits 1), and a recorded one is read back, not computed again. That is
+/// what each task of a study on a cluster runs.
 #[allow(clippy::too_many_arguments)]
 pub fn run_pipeline(
     pipeline: &Path,
+    run: Option<usize>,
     artifacts: &Path,
     until: Option<String>,
     force: Vec<String>,
@@ -74,7 +87,7 @@ pub fn run_pipeline(
     dry_run: bool,
     limits: &LimitRequest,
 ) -> Result<(), Failure> {
-    let (cfg, p, keys) = load_pipeline(pipeline)?;
+    let (cfg, p, keys, of_study) = load_run(pipeline, run)?;
     // Before the cache folder is made, so that a typo creates nothing.
     p.check_stage_names(until.as_deref(), &force).map_err(bad)?;
     let bounds = limits.limits(artifacts)?;
@@ -110,9 +123,27 @@ pub fn run_pipeline(
         threads,
         lease: lease()?,
     };
-    let reports = p
-        .run(&store, &options, |line| note!("{line}"))
-        .map_err(|e| run_failure(&e))?;
+    if of_study && let Some((stage, _, b)) = recorded_failure(&store, &p, &keys) {
+        return Err(failed(format!(
+            "{}: recorded failure, not computed again: {}",
+            pipeline.display(),
+            describe_breakdown(&stage, &b)
+        )));
+    }
+    let reports = match p.run(&store, &options, |line| note!("{line}")) {
+        Ok(reports) => reports,
+        Err(e) => match e.breakdown.as_deref() {
+            Some(b) if of_study => {
+                record_breakdown(&store, &p, &keys, &e.stage, b)?;
+                return Err(failed(format!(
+                    "{}: {} (recorded in the cache for the study's summary)",
+                    pipeline.display(),
+                    describe_breakdown(&e.stage, b)
+                )));
+            }
+            _ => return Err(run_failure(&e)),
+        },
+    };
     let computed = reports
         .iter()
         .filter(|r| r.outcome != Outcome::Cached)
@@ -129,16 +160,69 @@ pub fn run_pipeline(
     Ok(())
 }
 
+/// The pipeline of a pipeline file, or of run `run` (from 1) of an experiment file
+/// (then the last item is true); bad input for an experiment without `run`, a run it
+/// does not have, or `run` given with a pipeline file.
+fn load_run(
+    file: &Path,
+    run: Option<usize>,
+) -> Result<(PipelineConfig, Pipeline, Vec<Key>, bool), Failure> {
+    let text = config::read(file).map_err(|e| bad(e.to_string()))?;
+    if !is_experiment(&text) {
+        if let Some(k) = run {
+            return Err(bad(format!(
+                "--run {k}: {} is a pipeline file, not an experiment",
+                file.display()
+            )));
+        }
+        let (cfg, p, keys) = load_pipeline(file)?;
+        return Ok((cfg, p, keys, false));
+    }
+    let exp = load_experiment(file).map_err(|e| bad(e.to_string()))?;
+    let n = exp.runs.len();
+    let Some(k) = run else {
+        return Err(bad(format!(
+            "{} is an experiment of {n} runs: give --run K (1 to {n}) for one of them, \
+             or run them all with `mesoshock study`",
+            file.display()
+        )));
+    };
+    if !(1..=n).contains(&k) {
+        return Err(bad(format!(
+            "--run {k}: {} has runs 1 to {n}",
+            file.display()
+        )));
+    }
+    let cfg = exp.runs[k - 1].config.clone();
+    note!("run {k}/{n}: {}", exp.runs[k - 1].describe());
+    let (p, keys) = pipeline_of(&cfg)?;
+    Ok((cfg, p, keys, true))
+}
+
+/// Where a study's runs are computed.
+#[derive(Clone, Debug)]
+pub enum Executor {
+    /// Here, so many at once.
+    Local(Jobs),
+    /// Submitted to Slurm.
+    Slurm(super::slurm::SlurmOptions),
+}
+
 /// `mesoshock study EXPERIMENT`: its runs through the cache, up to `jobs.jobs` at
 /// once, then its summary and figures, written once when every run has ended.
 pub fn run_study(
     experiment: &Path,
     artifacts: &Path,
-    jobs: Jobs,
+    executor: Executor,
     dry_run: bool,
     limits: &LimitRequest,
 ) -> Result<(), Failure> {
     let exp = load_experiment(experiment).map_err(|e| bad(e.to_string()))?;
+    let jobs = match executor {
+        Executor::Local(jobs) => jobs,
+        // Each task checks its own run against the node it lands on.
+        Executor::Slurm(o) => return super::slurm::submit(&exp, artifacts, &o, dry_run),
+    };
     let cost = guard_study(&exp, artifacts, jobs, limits)?;
     if dry_run {
         // Only read: a cache folder that does not exist yet holds nothing.

@@ -15,6 +15,8 @@ pub enum StageState {
     /// Computed before, but not with these inputs: the parameters that changed since
     /// the latest artifact of the stage (empty when only an upstream stage changed).
     Stale(Vec<String>),
+    /// Being computed now: who holds the key's lock (process, host, Slurm job).
+    Running(String),
     /// An interrupted computation of this very key: a run resumes it.
     Partial,
     /// Published but its output does not match its manifest (a run sets it aside and
@@ -45,6 +47,14 @@ impl StageState {
         if let Some(b) = store.recorded_failure(name, key) {
             return StageState::Failed(format!("{} at step {}", b.kind, b.step));
         }
+        let lease = crate::engine::lock::Lease::from_env().unwrap_or_default();
+        if let Some(holder) = crate::engine::lock::live_holder(&store.lock_path(name, key), lease) {
+            return StageState::Running(
+                holder.map_or("by a holder the lock does not name".into(), |h| {
+                    format!("by {h}")
+                }),
+            );
+        }
         if store.partial_dir(name, key).exists() {
             return StageState::Partial;
         }
@@ -58,13 +68,14 @@ impl StageState {
         }
     }
 
-    /// The state's name, one of a fixed set: cached, missing, stale, partial, corrupt,
-    /// failed.
+    /// The state's name, one of a fixed set: cached, missing, stale, running, partial,
+    /// corrupt, failed.
     pub fn name(&self) -> &'static str {
         match self {
             StageState::Cached => "cached",
             StageState::Missing => "missing",
             StageState::Stale(_) => "stale",
+            StageState::Running(_) => "running",
             StageState::Partial => "partial",
             StageState::Corrupt(_) => "corrupt",
             StageState::Failed(_) => "failed",
@@ -81,12 +92,14 @@ impl StageState {
             }
             StageState::Stale(changed) => Some(changed.join(", ")),
             StageState::Partial => Some("resumable".to_string()),
-            StageState::Corrupt(why) | StageState::Failed(why) => Some(why.clone()),
+            StageState::Running(who) | StageState::Corrupt(who) | StageState::Failed(who) => {
+                Some(who.clone())
+            }
         }
     }
 
-    /// One row of `status --json`: stage, key, state, and `changed` (stale) or
-    /// `reason` (corrupt, failed) where there is one.
+    /// One row of `status --json`: stage, key, state, and `changed` (stale), `holder`
+    /// (running) or `reason` (corrupt, failed) where there is one.
     pub fn json(&self, stage: &str, key: &Key) -> serde_json::Value {
         let mut row = serde_json::json!({"stage": stage, "key": key.0, "state": self.name()});
         match self {
@@ -94,6 +107,7 @@ impl StageState {
             StageState::Corrupt(why) | StageState::Failed(why) => {
                 row["reason"] = serde_json::json!(why)
             }
+            StageState::Running(who) => row["holder"] = serde_json::json!(who),
             _ => {}
         }
         row

@@ -3,7 +3,9 @@
 
 pub mod process;
 pub mod python;
+pub mod slurm;
 pub mod spheres;
+pub mod study;
 
 use mesoshock::physics::exact_riemann::{GasState, l1_error, sod};
 use mesoshock::physics::hugoniot::wall_reflection;
