@@ -302,6 +302,50 @@ fn killed_run_resumes_from_checkpoint_to_the_same_bytes() {
     killed_run_resumes(small_pipeline);
 }
 
+/// A run killed on another host (here: this one under another host name, through a
+/// UTS namespace), where neither its process id nor its flock mean anything to this
+/// host: the next run waits until the lock has gone a whole lease unrenewed, takes it
+/// over, and resumes the stage from the dead run's checkpoint to the same bytes.
+#[test]
+fn a_run_killed_on_another_host_is_taken_over_after_its_lease() {
+    let whole = tempfile::tempdir().unwrap();
+    small_pipeline(whole.path());
+    let (code, _, err) = mesoshock(whole.path(), &["run"]);
+    assert_eq!(code, 0, "{err}");
+
+    let dir = tempfile::tempdir().unwrap();
+    small_pipeline(dir.path());
+    let lease = "3";
+    let child = Command::new("unshare")
+        .args(["--uts", "sh", "-c", "hostname node-b && exec \"$0\" run"])
+        .arg(env!("CARGO_BIN_EXE_mesoshock"))
+        .env("MESOSHOCK_LOCK_LEASE", lease)
+        .current_dir(dir.path())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("unshare (util-linux) runs the other host");
+    kill_after_checkpoints(child, &dir.path().join("artifacts/impact"));
+    let out = Command::new(env!("CARGO_BIN_EXE_mesoshock"))
+        .arg("run")
+        .env("MESOSHOCK_LOCK_LEASE", lease)
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("on node-b"),
+        "the waiter names the other host:\n{err}"
+    );
+    // Not taken at once, as a dead holder's on this host would be: past its lease.
+    assert!(
+        err.contains("on node-b: unrenewed for") && err.contains("past its lease"),
+        "{err}"
+    );
+    assert!(err.contains("resuming from the checkpoint"), "{err}");
+    assert_eq!(impact_output(dir.path()), impact_output(whole.path()));
+}
+
 /// The same with the leapfrog, whose checkpoints carry the rates its next step starts
 /// from: without them the resumed run's bytes would differ.
 #[test]
@@ -329,17 +373,24 @@ fn killed_run_resumes(write: fn(&Path)) {
 
     let dir = tempfile::tempdir().unwrap();
     write(dir.path());
-    let mut child = Command::new(env!("CARGO_BIN_EXE_mesoshock"))
+    let child = Command::new(env!("CARGO_BIN_EXE_mesoshock"))
         .arg("run")
         .current_dir(dir.path())
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    // Wait for the second checkpoint of impact, then kill.
-    let impact = dir.path().join("artifacts/impact");
+    kill_after_checkpoints(child, &dir.path().join("artifacts/impact"));
+    let (code, _, err) = mesoshock(dir.path(), &["run"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("resuming from the checkpoint"), "{err}");
+    assert_eq!(impact_output(dir.path()), impact_output(whole.path()));
+}
+
+/// Wait for the impact's checkpoints past step 30 under `impact`, then SIGKILL `child`.
+fn kill_after_checkpoints(mut child: std::process::Child, impact: &Path) {
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
     loop {
-        let ckpt = std::fs::read_dir(&impact).ok().and_then(|rd| {
+        let ckpt = std::fs::read_dir(impact).ok().and_then(|rd| {
             rd.filter_map(|e| e.ok())
                 .filter(|e| e.file_name().to_string_lossy().ends_with(".partial"))
                 .flat_map(|e| std::fs::read_dir(e.path()).unwrap().filter_map(|f| f.ok()))
@@ -363,10 +414,6 @@ fn killed_run_resumes(write: fn(&Path)) {
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    let (code, _, err) = mesoshock(dir.path(), &["run"]);
-    assert_eq!(code, 0, "{err}");
-    assert!(err.contains("resuming from the checkpoint"), "{err}");
-    assert_eq!(impact_output(dir.path()), impact_output(whole.path()));
 }
 
 /// Two `mesoshock run` processes on the same pipeline and cache at once: both succeed
