@@ -27,7 +27,7 @@ pub use table::{csv, limits_table, write};
 
 /// Every outcome kind, in legend order: (kind, legend label, colour). The completed
 /// kinds first, then the physical limit, then the numerical breakdowns.
-pub const KINDS: [(&str, &str, (u8, u8, u8)); 10] = [
+pub const KINDS: [(&str, &str, (u8, u8, u8)); 11] = [
     ("stable", "stable", (76, 175, 80)),
     ("oscillating", "oscillating", (255, 213, 79)),
     ("unanalysed", "ran; exact state past EOS", (189, 189, 189)),
@@ -37,6 +37,7 @@ pub const KINDS: [(&str, &str, (u8, u8, u8)); 10] = [
     ("crossing", "particles crossed", (255, 138, 101)),
     ("through_wall", "through a wall", (141, 110, 99)),
     ("time_step_collapse", "time step collapse", (30, 136, 229)),
+    ("boundary", "window boundary", (0, 150, 136)),
     ("neighbours", "neighbour search", (240, 98, 146)),
 ];
 
@@ -329,6 +330,40 @@ pub struct Limit {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_way_a_step_can_fail_has_its_own_colour() {
+        use crate::physics::eos::EosLimit;
+        use crate::sph::guard::Failure;
+        let every = [
+            Failure::NotFinite {
+                field: "rho",
+                value: "NaN".into(),
+            },
+            Failure::NonPositiveDensity { rho: -1.0 },
+            Failure::Eos {
+                limit: EosLimit::BadDensity,
+                rho: 0.0,
+                e: 0.0,
+            },
+            Failure::ThroughWall {
+                x: 0.0,
+                wall: 0.0,
+                side: "low",
+            },
+            Failure::TimeStepCollapse {
+                dt: 0.0,
+                floor: 1.0,
+                limiter: "cfl",
+            },
+            Failure::Neighbours(String::new()),
+            Failure::Boundary(String::new()),
+        ];
+        for f in every {
+            let k = f.kind();
+            assert_eq!(KINDS[kind_index(k)].0, k, "{k} has no entry of its own");
+        }
+    }
 
     fn entry(scheme: &str, cfl: f64, v0: f64, kind: &str, past: bool) -> Entry {
         let mut outcome = Outcome::completed(0.0, 0.1);
