@@ -715,12 +715,17 @@ fn expand(
                 })
         };
         let described = || describe(row.iter().map(|(n, x, _)| (n, x)));
-        let config: PipelineConfig = serde_yaml::from_value(v).map_err(|e| {
+        let mut config: PipelineConfig = serde_yaml::from_value(v).map_err(|e| {
             let why = e.to_string();
             let (w, name) = culprit(&why);
             w.place
                 .error(w.section, &name, format!("run with {}: {why}", described()))
         })?;
+        // Never serialised (it is no part of a key), so the tree lost the base's.
+        config.impact.checkpoint_interval = config
+            .impact
+            .checkpoint_interval
+            .or(base_config.impact.checkpoint_interval);
         validate::check(&config).map_err(|(field, message)| {
             let (w, name) = culprit(&field);
             w.place.error(
@@ -789,6 +794,40 @@ mod tests {
             crate::config::params::SchemeKind::Monaghan
         );
         assert_eq!(x.runs[1].config.impact.scheme.alpha, 0.5);
+    }
+
+    /// The checkpoint interval never enters a key (it is left out of the serialised
+    /// configuration), so it must be carried to the runs by hand: a study's runs
+    /// checkpoint as their base says, or as the experiment sets.
+    #[test]
+    fn runs_checkpoint_as_their_base_or_the_experiment_says() {
+        let dir = tempfile::tempdir().unwrap();
+        write(
+            dir.path(),
+            "base.yaml",
+            &BASE.replace(
+                "t_end: 1.0e-9}",
+                "t_end: 1.0e-9, checkpoint_interval: 2.5e-11}",
+            ),
+        );
+        let e = write(
+            dir.path(),
+            "e.yaml",
+            "base: base.yaml\nsweep:\n  impact.v0: [1000.0, 2000.0]\n",
+        );
+        let x = load_experiment(&e).unwrap();
+        for r in &x.runs {
+            assert_eq!(r.config.impact.checkpoint_interval, Some(2.5e-11));
+        }
+        let e = write(
+            dir.path(),
+            "e.yaml",
+            "base: base.yaml\nset:\n  impact.checkpoint_interval: 1.0e-10\nsweep:\n  impact.v0: [1000.0, 2000.0]\n",
+        );
+        let x = load_experiment(&e).unwrap();
+        for r in &x.runs {
+            assert_eq!(r.config.impact.checkpoint_interval, Some(1e-10));
+        }
     }
 
     #[test]
