@@ -169,6 +169,17 @@ pub fn cached_output(
     }
 }
 
+/// The stages of pipeline `p` (keys `keys`) the cache lacks, in order: those with no
+/// valid artifact (a corrupt one counts as lacking).
+pub fn lacking_stages<'p>(store: &Store, p: &'p Pipeline, keys: &[Key]) -> Vec<&'p str> {
+    p.stages
+        .iter()
+        .zip(keys)
+        .filter(|(s, k)| !matches!(store.lookup(s.name(), k), Lookup::Valid(_)))
+        .map(|(s, _)| s.name())
+        .collect()
+}
+
 /// The first stage of pipeline `p` (keys `keys`) with a failure record in the cache:
 /// its name, the record's path and the breakdown it holds.
 pub fn recorded_failure(

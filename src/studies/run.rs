@@ -11,8 +11,8 @@
 use super::convergence;
 use super::jobs::Jobs;
 use super::pipelines::{
-    Failure, LimitRequest, bad, cached_output, failed, guarded_estimate, lease, load_pipeline,
-    open_store, pipeline_of, pool, record_breakdown, recorded_failure, run_failure,
+    Failure, LimitRequest, bad, cached_output, failed, guarded_estimate, lacking_stages, lease,
+    load_pipeline, open_store, pipeline_of, pool, record_breakdown, recorded_failure, run_failure,
     threads_or_cores,
 };
 use super::stability_run;
@@ -23,7 +23,7 @@ use crate::config::{self, PipelineConfig};
 use crate::engine::key::Key;
 use crate::engine::runner::{Outcome, Pipeline, RunOptions, StageReport};
 use crate::engine::stage::Breakdown;
-use crate::engine::store::{Lookup, Store};
+use crate::engine::store::Store;
 use crate::stages::registry;
 use crate::studies::report::{Sources, convergence_figures, pipeline_figures, study_figures};
 use std::path::{Path, PathBuf};
@@ -104,13 +104,7 @@ pub fn run_pipeline(
         out!("{e}");
         return Ok(());
     }
-    let all_cached = {
-        let store = Store::open_read_only(artifacts);
-        p.stages
-            .iter()
-            .zip(&keys)
-            .all(|(s, k)| matches!(store.lookup(s.name(), k), Lookup::Valid(_)))
-    };
+    let all_cached = lacking_stages(&Store::open_read_only(artifacts), &p, &keys).is_empty();
     if !all_cached {
         let t = threads_or_cores(threads)?;
         guarded_estimate(&cfg, pipeline, t, &bounds, limits.ignore_limits)?;
@@ -123,26 +117,21 @@ pub fn run_pipeline(
         threads,
         lease: lease()?,
     };
-    if of_study && let Some((stage, _, b)) = recorded_failure(&store, &p, &keys) {
-        return Err(failed(format!(
-            "{}: recorded failure, not computed again: {}",
-            pipeline.display(),
-            describe_breakdown(&stage, &b)
-        )));
-    }
-    let reports = match p.run(&store, &options, |line| note!("{line}")) {
-        Ok(reports) => reports,
-        Err(e) => match e.breakdown.as_deref() {
-            Some(b) if of_study => {
-                record_breakdown(&store, &p, &keys, &e.stage, b)?;
+    // A run of a study as the study computes it: its breakdown recorded, or read back.
+    let reports = if of_study {
+        match run_one(&p, &keys, &store, &options)? {
+            Ran::Done(reports) => reports,
+            Ran::Failed(stage, b) => {
                 return Err(failed(format!(
                     "{}: {} (recorded in the cache for the study's summary)",
                     pipeline.display(),
-                    describe_breakdown(&e.stage, b)
+                    describe_breakdown(&stage, &b)
                 )));
             }
-            _ => return Err(run_failure(&e)),
-        },
+        }
+    } else {
+        p.run(&store, &options, |line| note!("{line}"))
+            .map_err(|e| run_failure(&e))?
     };
     let computed = reports
         .iter()
@@ -286,7 +275,8 @@ pub fn run_study(
             };
             let ran = run_one(p, keys, &store, &options).map_err(|f| f.within(&what(k)))?;
             Ok(match ran {
-                Ran::Done(outputs) => {
+                Ran::Done(reports) => {
+                    let outputs = Outputs::of(&reports);
                     draw(&r.config, &outputs, store.root()).map_err(failed)?;
                     RunResult::Done(outputs.files())
                 }
@@ -413,13 +403,7 @@ fn guard_study(
         if first != k {
             continue;
         }
-        let lacking: Vec<&str> = p
-            .stages
-            .iter()
-            .zip(&keys)
-            .filter(|(s, k)| !matches!(store.lookup(s.name(), k), Lookup::Valid(_)))
-            .map(|(s, _)| s.name())
-            .collect();
+        let lacking = lacking_stages(&store, &p, &keys);
         if lacking.is_empty() {
             continue;
         }
@@ -456,21 +440,16 @@ fn run_state(store: &Store, p: &Pipeline, keys: &[Key]) -> String {
     if let Some((stage, _, b)) = recorded_failure(store, p, keys) {
         return format!("recorded failure in {stage} ({})", b.kind);
     }
-    let missing = p
-        .stages
-        .iter()
-        .zip(keys)
-        .find(|(s, key)| !matches!(store.lookup(s.name(), key), Lookup::Valid(_)));
-    match missing {
+    match lacking_stages(store, p, keys).first() {
         None => "cached".into(),
-        Some((s, _)) => format!("to compute from {}", s.name()),
+        Some(s) => format!("to compute from {s}"),
     }
 }
 
 /// How one run of a study went.
 enum Ran {
-    /// Through analysis.
-    Done(Outputs),
+    /// Through the stages asked for: their reports.
+    Done(Vec<StageReport>),
     /// Stage `.0` broke down, now or in an earlier run (its failure record).
     Failed(String, Breakdown),
 }
@@ -488,7 +467,7 @@ fn run_one(
         return Ok(Ran::Failed(stage, breakdown));
     }
     match p.run(store, options, |line| note!("{line}")) {
-        Ok(reports) => Ok(Ran::Done(Outputs::of(&reports))),
+        Ok(reports) => Ok(Ran::Done(reports)),
         Err(e) => {
             let Some(b) = e.breakdown.as_deref() else {
                 return Err(run_failure(&e));

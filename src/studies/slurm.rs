@@ -15,10 +15,10 @@
 //! The scripts and a record of what was submitted (`submitted.json`) go to
 //! `<artifacts>/studies/<name>/slurm/`, the tasks' logs beside them.
 
-use super::pipelines::{Failure, bad, failed, pipeline_of, recorded_failure};
+use super::pipelines::{Failure, bad, failed, lacking_stages, pipeline_of, recorded_failure};
 use super::run::{study_dir, study_dir_of};
 use crate::config::experiment::Experiment;
-use crate::engine::store::{Lookup, Store};
+use crate::engine::store::Store;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -116,6 +116,7 @@ fn scripts(
         })
         .collect();
     let logs = absolute(dir)?.display().to_string();
+    let common: String = common_lines(o).iter().map(|l| format!("{l}\n")).collect();
     let header = |what: &str| {
         format!(
             "#!/bin/bash\n# {what}: written by `mesoshock study --executor slurm` for {}.\n",
@@ -131,10 +132,7 @@ fn scripts(
         "#SBATCH --output={}\n",
         quoted(&format!("{logs}/task-%A_%a.log"))
     );
-    for l in common_lines(o) {
-        a += &l;
-        a += "\n";
-    }
+    a += &common;
     a += "set -euo pipefail\n";
     a += &format!(
         "# Task i computes run RUNS[i] of the experiment.\nRUNS=({})\n",
@@ -155,10 +153,7 @@ fn scripts(
         "#SBATCH --output={}\n",
         quoted(&format!("{logs}/summary-%j.log"))
     );
-    for l in common_lines(o) {
-        s += &l;
-        s += "\n";
-    }
+    s += &common;
     s += &format!("exec {program} figures {experiment} --artifacts {cache}\n");
     Ok(Scripts {
         runs: a,
@@ -177,12 +172,7 @@ fn runs_to_compute(exp: &Experiment, store: &Store) -> Result<Vec<usize>, Failur
         if !seen.insert(keys.clone()) || recorded_failure(store, &p, &keys).is_some() {
             continue;
         }
-        let lacking = p
-            .stages
-            .iter()
-            .zip(&keys)
-            .any(|(s, key)| !matches!(store.lookup(s.name(), key), Lookup::Valid(_)));
-        if lacking {
+        if !lacking_stages(store, &p, &keys).is_empty() {
             out.push(k + 1);
         }
     }
@@ -235,7 +225,14 @@ pub fn submit(
     }
     let store = Store::open_read_only(artifacts);
     let runs = runs_to_compute(exp, &store)?;
-    let dir = absolute(&study_dir_of(artifacts, &exp.file).join("slurm"))?;
+    let dir = if dry_run {
+        study_dir_of(artifacts, &exp.file)
+    } else {
+        // The cache first: the study folder is made inside it.
+        super::pipelines::open_store(artifacts)?;
+        study_dir(artifacts, &exp.file).map_err(failed)?
+    };
+    let dir = absolute(&dir.join("slurm"))?;
     if runs.is_empty() {
         out!("to compute: nothing, every run is in the cache or a recorded failure");
         if dry_run {
@@ -254,13 +251,6 @@ pub fn submit(
         );
         return Ok(());
     }
-    // The cache first: the study folder is made inside it.
-    super::pipelines::open_store(artifacts)?;
-    let dir = absolute(
-        &study_dir(artifacts, &exp.file)
-            .map_err(failed)?
-            .join("slurm"),
-    )?;
     std::fs::create_dir_all(&dir).map_err(|e| failed(format!("{}: {e}", dir.display())))?;
     crate::engine::atomic::write(&array, &scripts.runs).map_err(failed)?;
     crate::engine::atomic::write(&summary, &scripts.summary).map_err(failed)?;
